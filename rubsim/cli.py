@@ -243,11 +243,23 @@ def simulate(
     summary_json: Annotated[
         bool, typer.Option("--summary-json", help="Print the run's summary as one JSON object.")
     ] = False,
+    record_every: Annotated[
+        int, typer.Option("--record-every", help="Keep every N-th step (default 1: all).")
+    ] = 1,
+    record: Annotated[
+        str, typer.Option("--record", help="Probe groups: all, or some of rotor,torsion,"
+                          "housing,contact,speed,motor.")
+    ] = "all",
+    allow_speed_change: Annotated[
+        bool, typer.Option("--allow-speed-change",
+                           help="--continue-from may start at another speed than it ended.")
+    ] = False,
 ) -> None:
     """Time simulation of the rub (Newmark, implicit contact). Statistics skip --settle s."""
     from rubsim.config.loader import load_rig
     from rubsim.integrate.newmark import SimulationDiverged
     from rubsim.simulation.options import RunOptions
+    from rubsim.simulation.records import parse_groups
     from rubsim.simulation.run import simulate as run_simulation
 
     if (speed is None) == (runup is None):
@@ -264,6 +276,8 @@ def simulate(
         contact_scheme=contact, motor=motor, initial=initial, settle=settle,
         clearance=None if clearance is None else clearance * 1e-6, friction=friction,
         contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+        record_every=record_every, record=parse_groups(record),
+        allow_speed_change=allow_speed_change,
     )
     the_rig = load_rig(rig)
     previous = None
@@ -272,12 +286,10 @@ def simulate(
 
         previous = SimulationResult.load(continue_from)
     try:
-        result = _run_with_progress(run_simulation, the_rig, options, previous)
+        result = _run_with_progress(run_simulation, the_rig, options, previous, out)
     except SimulationDiverged as err:
         sys.stderr.write(f"error: {err}\n")
         raise SystemExit(3) from None
-    if out is not None:
-        result.save(out)
     summary = result.summary(options.settle_s)
     if summary_json:
         print_json(summary)
@@ -285,17 +297,17 @@ def simulate(
         _print_summary(summary, out)
 
 
-def _run_with_progress(run, rig, options, previous=None):
+def _run_with_progress(run, rig, options, previous=None, out=None):
     """Run with a progress bar on stderr when the run is long and stderr is a terminal."""
     if options.n_steps < 50_000 or not sys.stderr.isatty():
-        return run(rig, options, continue_from=previous)
+        return run(rig, options, continue_from=previous, out=out)
     from rich.console import Console
     from rich.progress import Progress
 
     with Progress(transient=True, console=Console(stderr=True)) as bar:
         task = bar.add_task("simulating", total=1.0)
         return run(rig, options, progress=lambda f: bar.update(task, completed=f),
-                   continue_from=previous)
+                   continue_from=previous, out=out)
 
 
 def _print_summary(summary: dict, out: Path | None) -> None:
@@ -309,7 +321,7 @@ def _print_summary(summary: dict, out: Path | None) -> None:
             table.add_row(key, f"{v:.4g}" if isinstance(v, float) else str(v))
     for k, v in summary.get("housing_rms_um", {}).items():
         table.add_row(f"housing_rms_um.{k}", f"{v:.4g}")
-    for st, v in summary["orbit_pp_um"].items():
+    for st, v in summary.get("orbit_pp_um", {}).items():
         table.add_row(f"orbit_pp_um.{st}", f"x {v['x']:.3f}  y {v['y']:.3f}")
     _console().print(table)
     if out is not None:

@@ -14,6 +14,10 @@ DEFAULT_SETTLE_S = 1.0
 DEFAULT_SETTLE_FRACTION = 0.2
 
 
+#: Probe groups a run can record (see :mod:`rubsim.simulation.records`).
+RECORD_GROUPS = ("rotor", "torsion", "housing", "contact", "speed", "motor")
+
+
 def default_settle(duration: float) -> float:
     """Seconds the statistics skip when not told: 1 s, or a fifth of a shorter record."""
     return min(DEFAULT_SETTLE_S, DEFAULT_SETTLE_FRACTION * duration)
@@ -48,6 +52,11 @@ class RunOptions:
         rest in static equilibrium.
     record_every : int
         Keep every k-th step in the results.
+    record : tuple of str
+        Probe groups recorded (``RECORD_GROUPS``: rotor, torsion, housing, contact, speed,
+        motor); default all.
+    allow_speed_change : bool
+        A continuation may start at another speed than the saved run ended at.
     clearance, contact_stiffness, friction : float or None
         Per-run overrides of the rig's contact (m, N/m, -).
     settle : float or None
@@ -69,13 +78,18 @@ class RunOptions:
     contact_stiffness: float | None = None
     friction: float | None = None
     settle: float | None = None
+    record: tuple[str, ...] = RECORD_GROUPS
+    allow_speed_change: bool = False
 
     def __post_init__(self) -> None:
         checks = [
             (self.duration > 0, "duration", "must be > 0 s"),
             (self.dt > 0, "dt", "must be > 0 s"),
             (self.dt < self.duration, "dt", "must be shorter than the duration"),
-            (self.record_every >= 1, "record_every", "must be >= 1"),
+            (isinstance(self.record_every, int) and self.record_every >= 1, "record_every",
+             "must be a whole number >= 1"),
+            (len(self.record) > 0 and all(g in RECORD_GROUPS for g in self.record), "record",
+             f"probe groups are {', '.join(RECORD_GROUPS)}"),
             (self.contact_scheme in ("implicit", "explicit"), "contact_scheme",
              "must be 'implicit' or 'explicit'"),
             (self.motor in ("balance", "pi", "none"), "motor", "must be balance, pi or none"),

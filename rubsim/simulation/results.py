@@ -1,4 +1,8 @@
-"""The results of a time simulation: an ``xarray.Dataset`` with named probes, saved whole.
+"""The results of a time simulation: an ``xarray.Dataset`` with named probes.
+
+Files are NetCDF4/HDF5 (compressed, chunked along time; see :mod:`rubsim.simulation.writer`);
+files of earlier versions (NetCDF3) are read too. Which variables a file holds depends on the
+probe groups recorded (:mod:`rubsim.simulation.records`).
 
 Variables (SI units, stated in each variable's ``units`` attribute):
 
@@ -12,7 +16,8 @@ Variables (SI units, stated in each variable's ``units`` attribute):
 - ``shaft_angle`` (time), rad; ``normal_force``, ``friction_force`` (time), N;
   ``in_contact`` (time), 0/1; ``motor_torque`` (time), N m; ``friction_energy`` (time), J.
 
-Attributes hold the rig name, the run options (JSON) and the integrator's counters.
+Attributes hold the rig name and content hash, the run options (JSON), the integrator's
+counters, the final state and ``complete`` (0 in a file a killed run left behind).
 """
 
 from __future__ import annotations
@@ -24,7 +29,9 @@ import numpy as np
 import xarray as xr
 
 from rubsim.atomic import atomic_path
-from rubsim.signal.contact_stats import contact_events
+
+#: Files up to this size are read into memory on load; larger ones are read lazily.
+LOAD_WHOLE_BYTES = 64 * 2**20
 
 
 def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
@@ -33,9 +40,49 @@ def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     The data go to a temporary file in the target folder, which is renamed over the target
     only once it is completely written.
     """
+    from rubsim.simulation.writer import write_netcdf4
+
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="scipy")
+        write_netcdf4(ds, tmp)
     return Path(path)
+
+
+def _engine(path: Path) -> str:
+    with open(path, "rb") as f:
+        magic = f.read(8)
+    if magic.startswith(b"CDF"):
+        return "scipy"  # NetCDF3, files of earlier versions
+    if magic.startswith(b"\x89HDF"):
+        return "h5netcdf"
+    raise ValueError("neither NetCDF3 nor NetCDF4/HDF5")
+
+
+def _load_partial(folder: Path) -> xr.Dataset:
+    """The segments a killed streamed run left, as one dataset (records up to its last
+    finished chunk, the state that chunk ended in)."""
+    from rubsim.simulation.writer import segment_files
+
+    segments = segment_files(folder)
+    if not segments:
+        raise ValueError(f"{folder}: a folder without results segments")
+    parts = []
+    try:
+        for seg in segments:
+            with xr.open_dataset(seg, engine="h5netcdf") as ds:
+                parts.append(ds.load())
+    except (OSError, ValueError, TypeError, KeyError) as err:
+        raise ValueError(f"{seg}: not a rubsim results segment ({err})") from None
+    timed = [n for n, v in parts[0].data_vars.items() if "time" in v.dims]
+    ds = xr.concat([p[timed] for p in parts], dim="time", data_vars="all",
+                   coords="minimal", compat="override", combine_attrs="override")
+    last = parts[-1]
+    for name in last.data_vars:
+        if name not in timed:
+            ds[name] = last[name]
+    if "station_node" in ds.data_vars:
+        ds = ds.set_coords("station_node")
+    ds.attrs = dict(last.attrs)
+    return ds
 
 
 class SimulationResult:
@@ -57,15 +104,30 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str | Path) -> SimulationResult:
-        """Read a result saved by :meth:`save`."""
+        """Read a result saved by :meth:`save` or streamed by a run (NetCDF4 or NetCDF3).
+
+        Files up to ``LOAD_WHOLE_BYTES`` are read into memory; larger ones stay open and each
+        variable is read when used.
+        """
         path = Path(path)
+        if path.is_dir():
+            return cls(_load_partial(path))
         if not path.is_file():
             raise FileNotFoundError(f"{path}: no such results file")
         try:
-            with xr.open_dataset(path, engine="scipy") as ds:
-                return cls(ds.load())
-        except (OSError, ValueError, TypeError) as err:
+            engine = _engine(path)
+            ds = xr.open_dataset(path, engine=engine)
+            if "station_node" in ds.data_vars:
+                ds = ds.set_coords("station_node")
+            if "time" not in ds.dims or "rig" not in ds.attrs:
+                ds.close()
+                raise ValueError("no time records or no rig attribute")
+            if path.stat().st_size <= LOAD_WHOLE_BYTES:
+                with ds:
+                    ds = ds.load()
+        except (OSError, ValueError, TypeError, KeyError) as err:
             raise ValueError(f"{path}: not a rubsim results file ({err})") from None
+        return cls(ds)
 
     # -- convenience -------------------------------------------------------------------
     @property
@@ -126,38 +188,41 @@ class SimulationResult:
         settle : float
             Seconds skipped at the start before statistics are taken.
         """
+        from rubsim.signal.contact_stats import contact_events
+
         ds = self.after(settle)
         dt = float(self.time[1] - self.time[0])
         counters = self.counters
-        contact = ds["in_contact"].values.astype(bool)
-        starts = contact_events(contact.astype(float))[0].size
         out = {
             "steps": counters.get("steps"),
             "wall_s": counters.get("wall_s"),
             "dof": counters.get("dof"),
             "settle_s": settle,
-            "contact_fraction": float(contact.mean()),
-            "contact_events": starts,
-            "max_normal_force_n": float(ds["normal_force"].max()),
-            "orbit_pp_um": {
-                st: {
-                    ax: float(np.ptp(ds["rotor_displacement"].sel(station=st, axis=ax).values) * 1e6)
-                    for ax in ("x", "y")
-                }
-                for st in self.all_stations
-            },
         }
+        if "in_contact" in ds:
+            contact = ds["in_contact"].values.astype(bool)
+            out["contact_fraction"] = float(contact.mean())
+            out["contact_events"] = contact_events(contact.astype(float))[0].size
+            out["max_normal_force_n"] = float(ds["normal_force"].max())
+        if "rotor_displacement" in ds:
+            rd = ds["rotor_displacement"]
+            out["orbit_pp_um"] = {
+                st: {ax: float(np.ptp(rd.sel(station=st, axis=ax).values) * 1e6)
+                     for ax in ("x", "y")}
+                for st in self.all_stations
+            }
         if "housing" in ds:
             h = ds["housing"]
             out["housing_rms_um"] = {
                 ax: float(np.std(h.sel(housing_dof=ax).values) * 1e6) for ax in ("x", "y")
             }
         contact_station = self.dataset.attrs.get("contact_station")
-        if contact_station:
+        if contact_station and "torsion" in ds:
             tz = ds["torsion"].sel(station=contact_station).values
             out["torsional_rms_urad"] = float(np.std(tz) * 1e6)
-        speed = ds["drive_speed"].values * 60 / (2 * np.pi)
-        out["speed_mean_rpm"] = float(speed.mean())
-        out["speed_ripple_rpm"] = float(np.ptp(speed))
+        if "drive_speed" in ds:
+            speed = ds["drive_speed"].values * 60 / (2 * np.pi)
+            out["speed_mean_rpm"] = float(speed.mean())
+            out["speed_ripple_rpm"] = float(np.ptp(speed))
         out["duration_s"] = float(self.time[-1] - self.time[0] + dt)
         return out

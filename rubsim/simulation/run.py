@@ -9,21 +9,20 @@ the rotor's position on the line of the journal centres.
 
 from __future__ import annotations
 
-import json
 import time as wallclock
 import warnings
 from collections.abc import Callable
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from rubsim.analysis.static import static_deflection, static_load_vector
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.assembly import assemble
 from rubsim.dofs import HOUSING_DOF
 from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
-from rubsim.integrate.newmark import NewmarkIntegrator, NewmarkResult, NewmarkState
+from rubsim.integrate.newmark import NewmarkIntegrator
 from rubsim.integrate.specs import (
     ContactSpec,
     MotorSpec,
@@ -33,7 +32,15 @@ from rubsim.integrate.specs import (
 )
 from rubsim.model.rig import Rig
 from rubsim.simulation.options import RPM, RunOptions
+from rubsim.simulation.continuation import check_continuation, rig_fingerprint, saved_state
+from rubsim.simulation.records import (
+    RecordPlan,
+    drive_node,
+    final_state_variables,
+    run_attrs,
+)
 from rubsim.simulation.results import SimulationResult
+from rubsim.simulation.writer import FileSink, MemorySink
 
 #: Runs of more steps than this are done in chunks so that a progress bar can move.
 _CHUNK_STEPS = 20_000
@@ -77,24 +84,12 @@ def contact_spec(rig: Rig) -> ContactSpec:
     )
 
 
-def drive_node(rig: Rig) -> int:
-    """The node the motor drives: label ``drive`` or node 1."""
-    return rig.labels.get("drive", 0)
-
-
 def _motor(rig: Rig, opts: RunOptions, M) -> MotorSpec:
     dof = rig.dofs.rotor(drive_node(rig), "rz")
     if opts.motor == "pi":
         inertia = rotor_polar_inertia(M, rig.dofs.rotor_dofs("rz"))
         return MotorSpec.pi_from_bandwidth(dof, inertia, opts.motor_bandwidth_hz)
     return MotorSpec(kind=opts.motor, dof=dof)
-
-
-def _stations(rig: Rig) -> dict[str, int]:
-    stations = dict(sorted(rig.labels.items(), key=lambda kv: (kv[1], kv[0])))
-    if rig.contact is not None and rig.contact.node not in stations.values():
-        stations["contact"] = rig.contact.node
-    return stations
 
 
 def _initial(rig: Rig, opts: RunOptions) -> tuple[np.ndarray, np.ndarray]:
@@ -183,50 +178,12 @@ def warn_unresolved_modes(rig: Rig, speed: float, dt: float) -> list[str]:
     return messages
 
 
-def _probes(rig: Rig) -> tuple[dict[str, int], list[int]]:
-    dofs = rig.dofs
-    stations = _stations(rig)
-    probes = []
-    for node in stations.values():
-        probes += [dofs.rotor(node, "x"), dofs.rotor(node, "y"), dofs.rotor(node, "rz")]
-    if rig.housing is not None:
-        probes += [dofs.housing(d) for d in HOUSING_DOF]
-    probes.append(dofs.rotor(drive_node(rig), "rz"))
-    return stations, probes
-
-
-def _concatenate(parts: list[NewmarkResult]) -> dict[str, np.ndarray]:
-    """Join chunked runs: each chunk's index 0 repeats the previous chunk's last state."""
-    keys = ("time", "speed", "angle", "normal_force", "friction_force", "slide_velocity",
-            "friction_energy", "in_contact", "motor_torque", "probe_time", "probe_x", "probe_v")
-    out = {}
-    for k in keys:
-        arrays = [getattr(p, k) if i == 0 else getattr(p, k)[1:] for i, p in enumerate(parts)]
-        out[k] = np.concatenate(arrays)
-    return out
-
-
-def _saved_state(rig: Rig, previous: SimulationResult, opts: RunOptions) -> NewmarkState:
-    ds = previous.dataset
-    if ds.attrs.get("rig") != rig.name or ds.sizes.get("dof") != rig.dofs.size:
-        raise ValueError(
-            f"continue: the saved run is of rig {ds.attrs.get('rig')!r} with "
-            f"{ds.sizes.get('dof')} DOF, not of {rig.name!r} with {rig.dofs.size}"
-        )
-    t0 = float(ds.attrs["final_time"])
-    speed = opts.speed_rpm * RPM if opts.speed_rpm is not None else opts.start_speed
-    return NewmarkState(
-        x=ds["final_x"].values.copy(), v=ds["final_v"].values.copy(),
-        a=ds["final_a"].values.copy(), time=t0, angle=float(ds.attrs["final_angle"]),
-        speed=speed, integrator=float(ds.attrs["final_integrator"]),
-    )
-
-
 def simulate(
     rig: Rig,
     options: RunOptions,
     progress: Callable[[float], None] | None = None,
     continue_from: SimulationResult | None = None,
+    out: str | Path | None = None,
 ) -> SimulationResult:
     """Integrate the rig in time with the rub contact.
 
@@ -239,7 +196,13 @@ def simulate(
     continue_from : SimulationResult, optional
         Start from the final state of this earlier run of the same rig (its time, shaft angle
         and controller state); ``options.initial`` is then ignored. A speed profile's times
-        are taken from the start of the new run.
+        are taken from the start of the new run. The saved state must be finite and of the
+        same rig (content hash) and DOF layout; its speed must be the new start speed unless
+        ``options.allow_speed_change``.
+    out : path, optional
+        Stream the records to this NetCDF4 file as the run goes (memory does not grow with
+        the duration; ``NAME.partial.nc`` holds the records up to the last chunk until the
+        run ends) and return the result read from it. Without it the records stay in memory.
 
     Returns
     -------
@@ -254,98 +217,41 @@ def simulate(
     """
     if options.rub and rig.contact is None:
         raise ValueError(f"rig {rig.name!r} has no [contact]; run with rub off")
+    fingerprint = rig_fingerprint(rig)
+    if continue_from is not None:
+        check_continuation(rig, fingerprint, continue_from, options)
     rig = _with_overrides(rig, options)
     t_wall = wallclock.perf_counter()
     t_offset = float(continue_from.dataset.attrs["final_time"]) if continue_from else 0.0
     integrator = _integrator(rig, options, t_offset)
     if continue_from is not None:
-        state = _saved_state(rig, continue_from, options)
+        state = saved_state(rig, continue_from, options)
     else:
         x0, v0 = _initial(rig, options)
         state = integrator.initial_state(x0, v0)
-    n_left, parts = options.n_steps, []
-    probes = _probes(rig)[1]
+    plan = RecordPlan.of(rig, options.record, options.record_every)
+    sink = FileSink(plan, out) if out is not None else MemorySink(plan)
+    counters = {"steps": 0, "newton_iterations": 0, "factorisations": 0, "contact_events": 0,
+                "dof": int(rig.dofs.size), "wall_s": 0.0}
+    n_left, first = options.n_steps, True
     while n_left > 0:
         n = min(n_left, _CHUNK_STEPS)
         # keep chunks aligned with the recording stride
         n = n - n % options.record_every if n < n_left else n
-        res = integrator.run(n, state, probes=probes, record_every=options.record_every)
-        parts.append(res)
+        res = integrator.run(n, state, probes=plan.probes, record_every=options.record_every)
         state = res.final_state
         n_left -= n
+        for key in ("steps", "newton_iterations", "factorisations", "contact_events"):
+            counters[key] += int(getattr(res, key))
+        counters["wall_s"] = float(wallclock.perf_counter() - t_wall)
+        sink.append(plan.chunk(res, first), final_state_variables(state),
+                    run_attrs(rig, options, counters, state, plan, fingerprint, False))
+        first = False
+        del res
         if progress is not None:
             progress(1.0 - n_left / options.n_steps)
-    wall = wallclock.perf_counter() - t_wall
-    counters = {
-        "steps": int(sum(p.steps for p in parts)),
-        "newton_iterations": int(sum(p.newton_iterations for p in parts)),
-        "factorisations": int(sum(p.factorisations for p in parts)),
-        "contact_events": int(sum(p.contact_events for p in parts)),
-        "dof": int(rig.dofs.size),
-        "wall_s": float(wall),
-    }
-    data = _build_dataset(rig, options, parts, counters)
-    return SimulationResult(data)
-
-
-def _build_dataset(rig: Rig, opts: RunOptions, parts: list[NewmarkResult],
-                   counters: dict) -> xr.Dataset:
-    stations, _ = _probes(rig)
-    d = _concatenate(parts)
-    k = opts.record_every
-    px, pv = d["probe_x"], d["probe_v"]
-    ns = len(stations)
-    rotor = px[:, : 3 * ns].reshape(-1, ns, 3)
-    t = d["probe_time"]
-    has_contact = d["normal_force"].shape[1] > 0
-    per_step = lambda a: (a[::k, 0] if has_contact else np.zeros(len(t)))
-    ds = xr.Dataset(
-        {
-            "rotor_displacement": (("station", "axis", "time"),
-                                   np.transpose(rotor[:, :, :2], (1, 2, 0)), {"units": "m"}),
-            "torsion": (("station", "time"), rotor[:, :, 2].T, {"units": "rad"}),
-            "drive_speed": ("time", d["speed"][::k] + pv[:, -1], {"units": "rad/s"}),
-            "nominal_speed": ("time", d["speed"][::k], {"units": "rad/s"}),
-            "shaft_angle": ("time", d["angle"][::k], {"units": "rad"}),
-            "normal_force": ("time", per_step(d["normal_force"]), {"units": "N"}),
-            "friction_force": ("time", per_step(d["friction_force"]), {"units": "N"}),
-            "slide_velocity": ("time", per_step(d["slide_velocity"]), {"units": "m/s"}),
-            "in_contact": ("time", per_step(d["in_contact"]).astype(np.int8), {"units": "1"}),
-            "motor_torque": ("time", d["motor_torque"][::k], {"units": "N m"}),
-            "friction_energy": ("time", per_step(d["friction_energy"]), {"units": "J"}),
-        },
-        coords={"time": ("time", t, {"units": "s"}), "station": list(stations),
-                "station_node": ("station", [n + 1 for n in stations.values()]),
-                "axis": ["x", "y"]},
-    )
-    if rig.housing is not None:
-        h = px[:, 3 * ns : 3 * ns + 6]
-        ds["housing"] = (("housing_dof", "time"), h.T, {"units": "m (x, y, z), rad (rx, ry, rz)"})
-        ds = ds.assign_coords(housing_dof=list(HOUSING_DOF))
-        if rig.contact is not None:
-            c = list(stations)[list(stations.values()).index(rig.contact.node)]
-            rel = ds["rotor_displacement"].sel(station=c).values - h.T[:2]
-            ds["relative_displacement"] = (("axis", "time"), rel, {"units": "m"})
-    contact_station = ""
-    if rig.contact is not None:
-        contact_station = list(stations)[list(stations.values()).index(rig.contact.node)]
-    final = parts[-1].final_state
-    ds["final_x"] = ("dof", final.x, {"units": "m, rad"})
-    ds["final_v"] = ("dof", final.v, {"units": "m/s, rad/s"})
-    ds["final_a"] = ("dof", final.a, {"units": "m/s^2, rad/s^2"})
-    ds.attrs.update(
-        rig=rig.name,
-        options=json.dumps(opts.to_dict()),
-        counters=json.dumps(counters),
-        contact_station=contact_station,
-        clearance_m=rig.contact.clearance if rig.contact is not None else 0.0,
-        contact_kind=rig.contact.kind if rig.contact is not None else "",
-        contact_direction=rig.contact.direction if rig.contact is not None else 0.0,
-        contact_arc=list(rig.contact.arc) if rig.contact is not None else [0.0, 0.0],
-        final_time=final.time,
-        final_angle=final.angle,
-        final_integrator=final.integrator,
-        axis_convention="x horizontal, y vertical up, spin about +z from +x towards +y",
-        software="rubsim",
-    )
-    return ds
+    final = final_state_variables(state)
+    attrs = run_attrs(rig, options, counters, state, plan, fingerprint, True)
+    if out is None:
+        return SimulationResult(sink.finish(final, attrs))
+    return SimulationResult.load(sink.finish(final, attrs))

@@ -1,0 +1,188 @@
+"""Where a run's records go, chunk by chunk: memory (short runs) or a NetCDF4 file (streamed).
+
+Files are NetCDF4/HDF5 written through h5netcdf: every recorded variable is chunked along an
+unlimited time dimension and compressed (shuffle + zlib level 4).
+
+A streamed run never holds more than one chunk of steps in memory and never half-writes the
+target. Each chunk of steps becomes one complete segment file, ``NAME.partial/000042.nc``
+(written under a temporary name and renamed), holding that chunk's records and the state it
+ends in (``complete = 0``). When the run ends the segments are joined into the target: each
+segment is one HDF5 chunk of the target, copied as compressed bytes (no recompression), into a
+temporary file beside the target that is flushed to disk and renamed over it; the segments
+are then removed. A run killed midway, even by SIGKILL, leaves ``NAME.partial/`` with every
+finished segment readable: :meth:`SimulationResult.load` reads the folder as one run, and
+``--continue-from`` it carries on from its last segment.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from rubsim.simulation.records import FILE_DTYPES, RecordPlan
+
+#: zlib level of the results files (4: about as small as 9, several times faster).
+COMPRESSION_LEVEL = 4
+#: Records per HDF5 chunk along time when a whole dataset is saved at once.
+TIME_CHUNK = 16_384
+#: Segment files in a partial folder.
+SEGMENT_GLOB = "[0-9][0-9][0-9][0-9][0-9][0-9].nc"
+
+
+def partial_path(target: str | Path) -> Path:
+    """The folder of segments a streamed run writes before it is complete:
+    ``NAME.partial`` beside ``NAME.nc``."""
+    target = Path(target)
+    return target.with_name(f"{target.stem}.partial")
+
+
+def _encoding(ds, time_chunk: int = TIME_CHUNK) -> dict:
+    enc = {}
+    for name, var in ds.variables.items():
+        e = {}
+        if name in FILE_DTYPES:
+            e["dtype"] = FILE_DTYPES[name]
+        if "time" in var.dims:
+            chunks = tuple(min(time_chunk, max(1, s)) if d == "time" else s
+                           for d, s in zip(var.dims, var.shape))
+            e.update(zlib=True, complevel=COMPRESSION_LEVEL, shuffle=True, chunksizes=chunks)
+        if e:
+            enc[name] = e
+    return enc
+
+
+def write_netcdf4(ds, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
+    """Write a whole dataset as a compressed NetCDF4 file (time unlimited)."""
+    ds.to_netcdf(path, engine="h5netcdf", unlimited_dims=["time"],
+                 encoding=_encoding(ds, time_chunk))
+
+
+def _dataset(plan: RecordPlan, records: dict[str, np.ndarray], final: dict, attrs: dict):
+    import xarray as xr
+
+    variables = {name: (dims, records[name], plan.attrs_of(name))
+                 for name, dims in plan.variables().items()}
+    coords = {"time": ("time", records["time"], {"units": "s"}), **plan.coords()}
+    ds = xr.Dataset(variables, coords=coords)
+    for name, (dims, data, a) in final.items():
+        ds[name] = (dims, data, a)
+    ds.attrs.update(attrs)
+    return ds
+
+
+class MemorySink:
+    """Keeps every chunk in memory and builds one ``xarray.Dataset`` at the end."""
+
+    def __init__(self, plan: RecordPlan):
+        self.plan = plan
+        self._parts: list[dict[str, np.ndarray]] = []
+
+    def append(self, records: dict[str, np.ndarray], final: dict, attrs: dict) -> None:
+        """Add one chunk's records (the final state is only needed at the end)."""
+        self._parts.append(records)
+
+    def finish(self, final: dict, attrs: dict):
+        """The whole run as an ``xarray.Dataset``."""
+        if len(self._parts) == 1:
+            joined = self._parts[0]
+        else:
+            joined = {k: np.concatenate([p[k] for p in self._parts], axis=-1)
+                      for k in self._parts[0]}
+        self._parts = []
+        return _dataset(self.plan, joined, final, attrs)
+
+
+class FileSink:
+    """Streams chunks as segment files and joins them into the target at the end.
+
+    Parameters
+    ----------
+    plan : RecordPlan
+    target : path
+        The results file; it is replaced only by :meth:`finish`.
+    """
+
+    def __init__(self, plan: RecordPlan, target: str | Path):
+        self.plan = plan
+        self.target = Path(target)
+        self.folder = partial_path(self.target)
+        self.segments: list[Path] = []
+        self.time_chunk = 0
+
+    def append(self, records: dict[str, np.ndarray], final: dict, attrs: dict) -> None:
+        """Write one chunk with the state it ends in as a complete segment file."""
+        if not self.segments:
+            shutil.rmtree(self.folder, ignore_errors=True)  # a stale run of this target
+            self.folder.mkdir(parents=True)
+            self.time_chunk = records["time"].size
+        path = self.folder / f"{len(self.segments):06d}.nc"
+        tmp = path.with_suffix(".tmp")
+        write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+        os.replace(tmp, path)
+        self.segments.append(path)
+
+    def finish(self, final: dict, attrs: dict) -> Path:
+        """Join the segments into the target (written whole or not at all); remove them."""
+        from rubsim.atomic import atomic_path
+
+        import h5netcdf
+
+        with atomic_path(self.target) as tmp:
+            join_segments(self.segments, tmp)
+            with h5netcdf.File(tmp, "a") as f:
+                for name, (_dims, data, _a) in final.items():
+                    f.variables[name][...] = data
+                f.attrs.update({k: np.asarray(v) if isinstance(v, list) else v
+                                for k, v in attrs.items()})
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+        shutil.rmtree(self.folder, ignore_errors=True)
+        return self.target
+
+
+def segment_files(folder: str | Path) -> list[Path]:
+    """The finished segments of a partial folder, in order."""
+    return sorted(Path(folder).glob(SEGMENT_GLOB))
+
+
+def join_segments(segments: list[Path], out: str | Path) -> None:
+    """Join segment files (equal chunk lengths but the last) into one NetCDF4 file.
+
+    Every full segment is exactly one HDF5 chunk of each variable: its compressed bytes are
+    copied unchanged. The last, shorter segment is written through the normal filters.
+    """
+    import h5netcdf
+
+    shutil.copyfile(segments[0], out)
+    if len(segments) == 1:
+        return
+    with h5netcdf.File(out, "a") as f:
+        timed = [n for n, v in f.variables.items() if "time" in v.dimensions]
+        chunk = f.variables["time"].shape[0]
+        start = chunk
+        for seg in segments[1:]:
+            with h5netcdf.File(seg, "r") as s:
+                n = s.variables["time"].shape[0]
+                f.resize_dimension("time", start + n)
+                for name in timed:
+                    src, dst = s.variables[name], f.variables[name]
+                    axis = src.dimensions.index("time")
+                    if n == chunk:
+                        offset = tuple(start if i == axis else 0 for i in range(src.ndim))
+                        mask, data = src._h5ds.id.read_direct_chunk((0,) * src.ndim)
+                        dst._h5ds.id.write_direct_chunk(offset, data, mask)
+                    else:
+                        index = tuple(slice(start, start + n) if i == axis else slice(None)
+                                      for i in range(src.ndim))
+                        dst[index] = src[...]
+                for name, var in s.variables.items():
+                    if "time" not in var.dimensions and name.startswith("final_"):
+                        f.variables[name][...] = var[...]
+                f.attrs.update({k: s.attrs[k] for k in s.attrs})
+                start += n

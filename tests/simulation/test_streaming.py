@@ -1,0 +1,103 @@
+"""Streamed results files: equal to the in-memory run, compressed and chunked, readable after
+a SIGKILL up to the last finished chunk, and continued from there; old NetCDF3 files load."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+import rubsim.simulation.run as run_module
+from rubsim.config.loader import load_rig
+from rubsim.simulation.options import RunOptions
+from rubsim.simulation.results import SimulationResult
+from rubsim.simulation.run import simulate
+from rubsim.simulation.writer import partial_path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def rig():
+    return load_rig("two_disk")
+
+
+def test_streamed_file_equals_in_memory_run(rig, tmp_path, monkeypatch):
+    """Five chunks streamed and joined: same records as in memory (displacements to float32
+    precision, the rest exactly), compressed, chunked, time unlimited, no segments left."""
+    monkeypatch.setattr(run_module, "_CHUNK_STEPS", 1000)
+    opts = RunOptions(duration=0.45, speed_rpm=700, dt=1e-4, settle=0.0)
+    mem = simulate(rig, opts)
+    target = tmp_path / "run.nc"
+    streamed = simulate(rig, opts, out=target)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]
+    assert streamed.dataset.attrs["complete"] == 1
+    np.testing.assert_array_equal(streamed.time, mem.time)
+    for name, var in mem.dataset.data_vars.items():
+        a, b = var.values, streamed.dataset[name].values
+        if b.dtype == np.float32:
+            np.testing.assert_allclose(b, a, rtol=1e-6, atol=1e-7 * np.abs(a).max())
+        else:
+            np.testing.assert_array_equal(b, a, err_msg=name)
+    with h5py.File(target) as f:
+        d = f["rotor_displacement"]
+        assert d.compression == "gzip" and d.shuffle and d.maxshape[-1] is None
+        assert d.chunks[-1] == 1001  # one segment, one HDF5 chunk
+    s_mem, s_file = mem.summary(0.1), streamed.summary(0.1)
+    assert s_file["contact_events"] == s_mem["contact_events"]
+    assert s_file["orbit_pp_um"]["seal"]["x"] == pytest.approx(s_mem["orbit_pp_um"]["seal"]["x"],
+                                                               rel=1e-5)
+
+
+def test_old_netcdf3_files_still_load(rig, tmp_path):
+    """A results file of the earlier format (NetCDF3, scipy) loads with the same summary."""
+    res = simulate(rig, RunOptions(duration=0.2, speed_rpm=700, dt=1e-4))
+    old = tmp_path / "old.nc"
+    res.dataset.to_netcdf(old, engine="scipy")
+    assert old.read_bytes()[:3] == b"CDF"
+    again = SimulationResult.load(old)
+    assert again.stations == res.stations
+    assert again.summary(0.05)["contact_events"] == res.summary(0.05)["contact_events"]
+
+
+def test_sigkill_leaves_segments_readable_and_continue_carries_on(rig, tmp_path):
+    """Kill -9 a streamed run after its first chunks: the partial folder loads (complete = 0,
+    records up to the state saved with the last chunk), the target was never created, and a
+    run continued from the partial folder starts where it ended."""
+    target = tmp_path / "r.nc"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rubsim", "simulate", "two_disk", "--speed", "700",
+         "--duration", "100", "--out", str(target)],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    folder = partial_path(target)
+    try:
+        deadline = time.monotonic() + 60
+        while not (folder / "000001.nc").exists():
+            assert time.monotonic() < deadline and proc.poll() is None
+            time.sleep(0.02)
+        time.sleep(0.3)  # kill it mid-run: most likely stepping, perhaps writing a segment
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert not target.exists()
+    partial = SimulationResult.load(folder)
+    ds = partial.dataset
+    assert ds.attrs["complete"] == 0
+    assert partial.time.size >= 2 * 20_000 + 1
+    assert float(ds.attrs["final_time"]) == pytest.approx(partial.time[-1], abs=1e-9)
+    assert np.all(np.isfinite(ds["rotor_displacement"].values))
+    more = simulate(rig, RunOptions(duration=0.01, speed_rpm=700, dt=1e-4),
+                    continue_from=partial)
+    assert more.time[0] == pytest.approx(partial.time[-1])
+    # the continued start is the saved state: the first records agree
+    a = more.dataset["rotor_displacement"].sel(station="seal").values[:, 0]
+    b = ds["rotor_displacement"].sel(station="seal").values[:, -1]
+    np.testing.assert_allclose(a, b, rtol=1e-6)
