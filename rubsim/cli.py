@@ -298,8 +298,14 @@ def simulate(
 
 
 def _run_with_progress(run, rig, options, previous=None, out=None):
-    """Run with a progress bar on stderr when the run is long and stderr is a terminal."""
-    if options.n_steps < 50_000 or not sys.stderr.isatty():
+    """Run with the phase and a progress bar on stderr when stderr is a terminal."""
+    from rubsim.simulation.budget import check_fits, cpu_note, estimate
+
+    est = estimate(rig, options, streamed=out is not None)
+    check_fits(est, out, options.record_every)
+    if est.seconds > 30:
+        sys.stderr.write(f"note: {cpu_note(est)}\n")
+    if not sys.stderr.isatty():
         return run(rig, options, continue_from=previous, out=out)
     from rich.console import Console
     from rich.progress import Progress
@@ -307,6 +313,7 @@ def _run_with_progress(run, rig, options, previous=None, out=None):
     with Progress(transient=True, console=Console(stderr=True)) as bar:
         task = bar.add_task("simulating", total=1.0)
         return run(rig, options, progress=lambda f: bar.update(task, completed=f),
+                   phase=lambda text: bar.update(task, description=text),
                    continue_from=previous, out=out)
 
 

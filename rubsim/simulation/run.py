@@ -32,6 +32,7 @@ from rubsim.integrate.specs import (
 )
 from rubsim.model.rig import Rig
 from rubsim.simulation.options import RPM, RunOptions
+from rubsim.simulation.budget import CHUNK_STEPS, check_fits, estimate
 from rubsim.simulation.continuation import check_continuation, rig_fingerprint, saved_state
 from rubsim.simulation.records import (
     RecordPlan,
@@ -42,8 +43,8 @@ from rubsim.simulation.records import (
 from rubsim.simulation.results import SimulationResult
 from rubsim.simulation.writer import FileSink, MemorySink
 
-#: Runs of more steps than this are done in chunks so that a progress bar can move.
-_CHUNK_STEPS = 20_000
+#: Runs are done in chunks of this many steps: a progress bar moves, a streamed file grows.
+_CHUNK_STEPS = CHUNK_STEPS
 #: Modes checked for their resolution by the time step before a run.
 _MODES_CHECKED = 40
 #: A mode whose apparent frequency (average-acceleration Newmark) is off by more than this is
@@ -106,8 +107,10 @@ def _initial(rig: Rig, opts: RunOptions) -> tuple[np.ndarray, np.ndarray]:
     return q, v
 
 
-def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkIntegrator:
+def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
+                phase: Callable[[str], None] = lambda text: None) -> NewmarkIntegrator:
     dofs = rig.dofs
+    phase(f"assembling {dofs.size} DOF")
     if opts.speed_rpm is not None:
         system = assemble(rig, opts.start_speed)
         matrices = (system.M, system.C, system.K)
@@ -122,6 +125,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkInt
             return s.M, s.C, s.K
 
     contacts = [contact_spec(rig)] if (opts.rub and rig.contact is not None) else []
+    phase("checking the time step against the modes")
     if contacts:
         time_step_advice(system.M, system.K, contacts[0], opts.dt)
     warn_unresolved_modes(rig, opts.start_speed, opts.dt)
@@ -130,6 +134,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkInt
         for u in rig.unbalances
     ]
     bound = 1.0  # a metre or a radian: far beyond any physical rotor vibration
+    phase("ordering and factorising the system")
     return NewmarkIntegrator(
         matrices,
         dt=opts.dt,
@@ -184,6 +189,7 @@ def simulate(
     progress: Callable[[float], None] | None = None,
     continue_from: SimulationResult | None = None,
     out: str | Path | None = None,
+    phase: Callable[[str], None] | None = None,
 ) -> SimulationResult:
     """Integrate the rig in time with the rub contact.
 
@@ -203,6 +209,9 @@ def simulate(
         Stream the records to this NetCDF4 file as the run goes (memory does not grow with
         the duration; ``NAME.partial.nc`` holds the records up to the last chunk until the
         run ends) and return the result read from it. Without it the records stay in memory.
+    phase : callable, optional
+        Called with a short text as each long phase starts (assembly, time-step check, initial
+        state, the step loop).
 
     Returns
     -------
@@ -213,20 +222,24 @@ def simulate(
     rubsim.integrate.newmark.SimulationDiverged
         With the time, step and DOF where the state blew up.
     ValueError
-        For options that do not fit the rig.
+        For options that do not fit the rig, or a run too large for the memory, the disk or
+        the step limit (see :mod:`rubsim.simulation.budget`).
     """
     if options.rub and rig.contact is None:
         raise ValueError(f"rig {rig.name!r} has no [contact]; run with rub off")
+    check_fits(estimate(rig, options, streamed=out is not None), out, options.record_every)
+    phase = phase or (lambda text: None)
     fingerprint = rig_fingerprint(rig)
     if continue_from is not None:
         check_continuation(rig, fingerprint, continue_from, options)
     rig = _with_overrides(rig, options)
     t_wall = wallclock.perf_counter()
     t_offset = float(continue_from.dataset.attrs["final_time"]) if continue_from else 0.0
-    integrator = _integrator(rig, options, t_offset)
+    integrator = _integrator(rig, options, t_offset, phase)
     if continue_from is not None:
         state = saved_state(rig, continue_from, options)
     else:
+        phase("initial state (static deflection, steady orbit)")
         x0, v0 = _initial(rig, options)
         state = integrator.initial_state(x0, v0)
     plan = RecordPlan.of(rig, options.record, options.record_every)
@@ -234,6 +247,7 @@ def simulate(
     counters = {"steps": 0, "newton_iterations": 0, "factorisations": 0, "contact_events": 0,
                 "dof": int(rig.dofs.size), "wall_s": 0.0}
     n_left, first = options.n_steps, True
+    phase(f"stepping ({options.n_steps:,} steps)")
     while n_left > 0:
         n = min(n_left, _CHUNK_STEPS)
         # keep chunks aligned with the recording stride
