@@ -38,7 +38,6 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
-from scipy.signal import find_peaks
 
 from rubsim.analysis.modal import RPM
 from rubsim.analysis.static import StaticResult
@@ -167,6 +166,8 @@ class UnbalanceResponse:
         dict
             ``{"horizontal": [rpm, ...], "vertical": [rpm, ...]}`` (parabola-refined).
         """
+        from scipy.signal import find_peaks  # slow to import: only when asked
+
         out = {}
         for key, d in (("horizontal", "x"), ("vertical", "y")):
             amp = self.amplitude(node, d)

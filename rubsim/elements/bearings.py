@@ -42,8 +42,6 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import PchipInterpolator
-from scipy.optimize import brentq
 
 __all__ = [
     "BearingModel",
@@ -260,6 +258,8 @@ class TabulatedBearing(BearingModel):
         self._speeds = s
         self._table = np.column_stack(columns)  # (n, 8)
         self._extrapolate = extrapolate
+        from scipy.interpolate import PchipInterpolator  # slow to import: only for tables
+
         self._interp = PchipInterpolator(s, self._table, axis=0, extrapolate=False)
         self._range_warned = False
 
@@ -350,11 +350,15 @@ def short_bearing_eccentricity(sommerfeld: float) -> float:
         def f(s: float) -> float:  # s = eps^2
             return (1.0 - s) ** 4 - S**2 * s * (16.0 * s + pi2 * (1.0 - s))
 
+        from scipy.optimize import brentq
+
         s = brentq(f, 0.0, 1.0, xtol=1e-300, rtol=1e-15, maxiter=500)
         return math.sqrt(s)
 
     def g(u: float) -> float:  # u = 1 - eps^2
         return u**4 - S**2 * (1.0 - u) * (16.0 * (1.0 - u) + pi2 * u)
+
+    from scipy.optimize import brentq
 
     u = brentq(g, 0.0, 1.0, xtol=1e-300, rtol=1e-15, maxiter=500)
     return math.sqrt(1.0 - u)

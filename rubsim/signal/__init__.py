@@ -18,41 +18,58 @@ torsional      encoder instantaneous speed, ripple, torsional spectrum
 contact_stats  statistics of a rotor-stator contact history
 """
 
-from rubsim.signal.angle_domain import (
-    AngleResampled,
-    OrderSpectrum,
-    order_spectrum,
-    resample_on_angle,
-)
-from rubsim.signal.contact_stats import (
-    ContactStatistics,
-    circular_range_deg,
-    contact_events,
-    contact_statistics,
-)
-from rubsim.signal.full_spectrum import FullSpectrum, full_spectrum
-from rubsim.signal.keyphasor import (
-    keyphasor_indices,
-    keyphasor_times,
-    shaft_angle_from_keyphasor,
-)
-from rubsim.signal.orbit import OrbitMetrics, filter_orders, forward_backward, orbit_metrics
-from rubsim.signal.orders import (
-    HarmonicVectors,
-    OrderTrack,
-    fit_orders,
-    fundamental_order,
-    harmonic_vectors,
-    order_track,
-)
-from rubsim.signal.spectrum import Peak, Spectrum, amplitude_spectrum, band_rms, peak_at
-from rubsim.signal.torsional import InstantaneousSpeed, instantaneous_speed, torsional_spectrum
-from rubsim.signal.vibration import (
-    BandVibration,
-    convert_quantity,
-    rms_displacement_velocity_acceleration,
-)
-from rubsim.signal.waterfall import Waterfall, waterfall_speed, waterfall_time
+import importlib
+
+# Names are imported from their module on first use (PEP 562): importing one function does
+# not load every module and the scipy parts they need.
+_SOURCE = {
+    "AngleResampled": "angle_domain",
+    "OrderSpectrum": "angle_domain",
+    "order_spectrum": "angle_domain",
+    "resample_on_angle": "angle_domain",
+    "ContactStatistics": "contact_stats",
+    "circular_range_deg": "contact_stats",
+    "contact_events": "contact_stats",
+    "contact_statistics": "contact_stats",
+    "FullSpectrum": "full_spectrum",
+    "full_spectrum": "full_spectrum",
+    "keyphasor_indices": "keyphasor",
+    "keyphasor_times": "keyphasor",
+    "shaft_angle_from_keyphasor": "keyphasor",
+    "OrbitMetrics": "orbit",
+    "filter_orders": "orbit",
+    "forward_backward": "orbit",
+    "orbit_metrics": "orbit",
+    "HarmonicVectors": "orders",
+    "OrderTrack": "orders",
+    "fit_orders": "orders",
+    "fundamental_order": "orders",
+    "harmonic_vectors": "orders",
+    "order_track": "orders",
+    "Peak": "spectrum",
+    "Spectrum": "spectrum",
+    "amplitude_spectrum": "spectrum",
+    "band_rms": "spectrum",
+    "peak_at": "spectrum",
+    "InstantaneousSpeed": "torsional",
+    "instantaneous_speed": "torsional",
+    "torsional_spectrum": "torsional",
+    "BandVibration": "vibration",
+    "convert_quantity": "vibration",
+    "rms_displacement_velocity_acceleration": "vibration",
+    "Waterfall": "waterfall",
+    "waterfall_speed": "waterfall",
+    "waterfall_time": "waterfall",
+}
+
+
+def __getattr__(name: str):
+    if name in _SOURCE:
+        value = getattr(importlib.import_module(f"rubsim.signal.{_SOURCE[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'rubsim.signal' has no attribute {name!r}")
+
 
 __all__ = [
     "AngleResampled",

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import cumulative_trapezoid
 
 TWO_PI = 2.0 * np.pi
 
@@ -137,6 +136,8 @@ def _shaft_angle(
     if speed_hz is None:
         return None
     speed = np.broadcast_to(np.asarray(speed_hz, dtype=float), (n,))
+    from scipy.integrate import cumulative_trapezoid
+
     return TWO_PI * cumulative_trapezoid(speed, dx=dt, initial=0.0)
 
 
