@@ -2,8 +2,10 @@
 
 Plain script: ``python benchmarks/bench_linear.py``. Prints wall-clock seconds (best of
 ``--repeat`` runs) and the ratio to the targets: a Campbell diagram of 31 speeds tracking the
-12 lowest modes in <= 2 s (ROSS 3.1.0 needs 8.9 s for a comparable case) and an unbalance
-response at 200 speeds in <= 1 s.
+12 lowest modes in <= 2 s and an unbalance response at 200 speeds in <= 1 s. Only times
+measured in this run are printed and compared. (Issue 2 quoted 8.9 s for ROSS 3.1.0 on a
+comparable, not identical, case measured on another machine; it is no measurement of this
+script, so no ratio to it is printed.)
 
 The rotor: a 1.5 m steel shaft of 60 mm diameter in 65 Timoshenko elements, two disks, on two
 short (Ocvirk) journal bearings carrying the rotor weight, or on constant bearings with
@@ -86,8 +88,8 @@ def main() -> None:
     speeds = np.linspace(500, 10000, 31) * RPM
     t_c, res = _best(lambda: campbell(rig, speeds, n_modes=12), args.repeat)
     print(
-        f"campbell, 31 speeds x 12 modes: {t_c:.3f} s  (target 2 s: ratio {t_c / 2:.2f}; "
-        f"ROSS 3.1.0 8.9 s: {8.9 / t_c:.1f}x faster); min MAC {res.mac.min():.3f}"
+        f"campbell, 31 speeds x 12 modes: {t_c:.3f} s  (target 2 s: ratio {t_c / 2:.2f}); "
+        f"min MAC {res.mac.min():.3f}"
     )
     speeds_u = np.linspace(500, 10000, 200) * RPM
     t_u, _ = _best(lambda: unbalance_response(rig, speeds_u), args.repeat)

@@ -45,8 +45,8 @@ def _encoding(ds, time_chunk: int = TIME_CHUNK) -> dict:
         e = {}
         if name in FILE_DTYPES:
             e["dtype"] = FILE_DTYPES[name]
-        if "time" in var.dims:
-            chunks = tuple(min(time_chunk, max(1, s)) if d == "time" else s
+        if "time" in var.dims:  # one channel per chunk: reading one probe reads only it
+            chunks = tuple(min(time_chunk, max(1, s)) if d == "time" else 1
                            for d, s in zip(var.dims, var.shape))
             e.update(zlib=True, complevel=COMPRESSION_LEVEL, shuffle=True, chunksizes=chunks)
         if e:
@@ -154,8 +154,8 @@ def segment_files(folder: str | Path) -> list[Path]:
 def join_segments(segments: list[Path], out: str | Path) -> None:
     """Join segment files (equal chunk lengths but the last) into one NetCDF4 file.
 
-    Every full segment is exactly one HDF5 chunk of each variable: its compressed bytes are
-    copied unchanged. The last, shorter segment is written through the normal filters.
+    A full segment holds exactly one HDF5 chunk per channel of each variable: the compressed
+    bytes are copied unchanged. The last, shorter segment is written through the filters.
     """
     import h5netcdf
 
@@ -174,9 +174,12 @@ def join_segments(segments: list[Path], out: str | Path) -> None:
                     src, dst = s.variables[name], f.variables[name]
                     axis = src.dimensions.index("time")
                     if n == chunk:
-                        offset = tuple(start if i == axis else 0 for i in range(src.ndim))
-                        mask, data = src._h5ds.id.read_direct_chunk((0,) * src.ndim)
-                        dst._h5ds.id.write_direct_chunk(offset, data, mask)
+                        sid, did = src._h5ds.id, dst._h5ds.id
+                        for i in range(sid.get_num_chunks()):
+                            at = sid.get_chunk_info(i).chunk_offset
+                            mask, data = sid.read_direct_chunk(at)
+                            shifted = tuple(start if j == axis else o for j, o in enumerate(at))
+                            did.write_direct_chunk(shifted, data, mask)
                     else:
                         index = tuple(slice(start, start + n) if i == axis else slice(None)
                                       for i in range(src.ndim))

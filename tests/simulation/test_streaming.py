@@ -49,7 +49,7 @@ def test_streamed_file_equals_in_memory_run(rig, tmp_path, monkeypatch):
     with h5py.File(target) as f:
         d = f["rotor_displacement"]
         assert d.compression == "gzip" and d.shuffle and d.maxshape[-1] is None
-        assert d.chunks[-1] == 1001  # one segment, one HDF5 chunk
+        assert d.chunks == (1, 1, 1001)  # one channel of one segment per HDF5 chunk
     s_mem, s_file = mem.summary(0.1), streamed.summary(0.1)
     assert s_file["contact_events"] == s_mem["contact_events"]
     assert s_file["orbit_pp_um"]["seal"]["x"] == pytest.approx(s_mem["orbit_pp_um"]["seal"]["x"],
