@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -33,6 +34,10 @@ _UNION_TAGS = {"beam", "coupling"}
 
 class RigFileError(ValueError):
     """A rig file that cannot be used; the message names the field and the reason."""
+
+
+class PreloadWarning(UserWarning):
+    """A contact clearance of zero or less: the seal is preloaded against the rotor."""
 
 
 def builtin_rigs() -> dict[str, str]:
@@ -230,7 +235,21 @@ def build_rig(spec: s.RigFile) -> Rig:
             damping=c.damping,
             rotor_radius=radius,
             regularisation_velocity=c.regularisation_velocity,
+            reference=c.reference,
+            offset=(c.offset[0], c.offset[1]),
         )
+        if c.clearance <= 0:
+            what = (
+                f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "
+                "(contact from t = 0)" if c.clearance < 0 else
+                "touches the rotor at rest with no force (interference 0 µm)"
+            )
+            warnings.warn(
+                f"contact.clearance = {c.clearance * 1e6:.4g} µm is a preload: with the seal "
+                f"centred on the rotor (reference 'static', offset 0) it {what}",
+                PreloadWarning,
+                stacklevel=3,
+            )
     if spec.housing is not None:
         seal = contact.rotor_radius + contact.clearance if contact else 0.0
         housing = _housing(spec.housing, seal)
@@ -243,4 +262,5 @@ def build_rig(spec: s.RigFile) -> Rig:
             Unbalance(_node(u.node, labels), u.me, u.phase) for u in spec.unbalance
         ),
         damping=Damping(d.rayleigh_mass, d.rayleigh_stiffness, d.internal),
+        static_state=spec.static.state,
     )

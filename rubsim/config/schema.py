@@ -17,6 +17,7 @@ from pydantic import (
     Discriminator,
     Field,
     Tag,
+    field_validator,
     model_validator,
 )
 
@@ -245,9 +246,18 @@ class HousingSpec(_Strict):
 
 
 class ContactSpec(_Strict):
+    """The rub contact: seal geometry, placement and law.
+
+    The seal centre sits at ``offset`` (x, y) from ``reference``, both taken at static
+    equilibrium (see docs/seal.md): ``"static"``, the rotor's static position at the seal
+    node (the default: the gap is ``clearance`` in every direction at rest), or
+    ``"bearing_line"``, the straight line through the bearing centres. A clearance <= 0 is a
+    preload (the seal interferes with the rotor at rest).
+    """
+
     node: NodeRef
     kind: Literal["point", "arc", "annular"] = "point"
-    clearance: Annotated[Length, Field(gt=0)]
+    clearance: Length
     stiffness: Annotated[Stiffness, Field(gt=0)]
     friction: Annotated[float, Field(ge=0, le=2)] = 0.3
     direction: Angle = 0.0
@@ -255,6 +265,33 @@ class ContactSpec(_Strict):
     damping: Annotated[Damping, Field(ge=0)] = 0.0
     rotor_diameter: Annotated[Length, Field(gt=0)] | None = None
     regularisation_velocity: Annotated[Velocity, Field(gt=0)] = 1e-3
+    reference: Literal["static", "bearing_line"] = "static"
+    offset: Annotated[list[Length], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+
+    @field_validator("clearance")
+    @classmethod
+    def _finite_clearance(cls, value: float) -> float:
+        if not math.isfinite(value):
+            raise ValueError("must be a finite length (0 or negative is a preload)")
+        return value
+
+    @field_validator("offset")
+    @classmethod
+    def _finite_offset(cls, value: list[float]) -> list[float]:
+        if not all(math.isfinite(v) for v in value):
+            raise ValueError("must be two finite lengths (x, y) of the seal centre")
+        return value
+
+
+class StaticSpec(_Strict):
+    """How the rotor carries its weight (the static state the dynamics start from).
+
+    ``"film_equilibrium"``: each journal sits at its oil-film equilibrium and the weight is
+    carried by the static bearing reactions; ``"linearised"``: the seed paper's eq. 25, the
+    weight on the linearised film coefficients, ``x_s = K(Omega)^-1 W``.
+    """
+
+    state: Literal["film_equilibrium", "linearised"] = "film_equilibrium"
 
 
 class UnbalanceSpec(_Strict):
@@ -282,6 +319,7 @@ class RigFile(_Strict):
     contact: ContactSpec | None = None
     unbalance: list[UnbalanceSpec] = []
     damping: DampingSpec = DampingSpec()
+    static: StaticSpec = StaticSpec()
     gravity: Annotated[float, Field(ge=0)] = 9.81
     notes: dict[str, str] = {}
 

@@ -62,7 +62,8 @@ class Contact:
     kind : str
         ``"point"``, ``"arc"`` or ``"annular"``.
     clearance : float
-        Radial clearance delta, m.
+        Radial clearance delta, m; 0 or negative is a preload (the seal interferes with the
+        rotor at rest by ``-clearance`` when the seal is centred on the rotor).
     stiffness : float
         Contact (seal) stiffness k_c, N/m.
     friction : float
@@ -77,6 +78,12 @@ class Contact:
         Shaft radius at the contact, m (friction torque arm).
     regularisation_velocity : float
         Sliding speed below which friction is smoothed, m/s.
+    reference : str
+        What the seal centre is placed from, at static equilibrium: ``"static"``, the rotor's
+        static position at the contact node, or ``"bearing_line"``, the straight line through
+        the bearing centres (docs/seal.md).
+    offset : tuple[float, float]
+        Seal centre minus the reference point, (x, y), m.
     """
 
     node: int
@@ -89,6 +96,12 @@ class Contact:
     damping: float = 0.0
     rotor_radius: float = 0.0
     regularisation_velocity: float = 1e-3
+    reference: str = "static"
+    offset: tuple[float, float] = (0.0, 0.0)
+
+
+#: How the rotor carries its weight; see :mod:`rubsim.analysis.static` and docs/seal.md.
+STATIC_STATES = ("film_equilibrium", "linearised")
 
 
 @dataclass(frozen=True)
@@ -134,6 +147,10 @@ class Rig:
         Station labels to 0-based node indices.
     gravity : float
         m/s^2 along -y (0 to switch weight off).
+    static_state : str
+        ``"film_equilibrium"`` (journals at their oil-film equilibrium, weight carried by the
+        static bearing reactions) or ``"linearised"`` (the seed paper's eq. 25: the weight on
+        the linearised film coefficients, ``x_s = K(Omega)^-1 W``).
     description : str
     notes : dict[str, str]
         Free-form provenance (which values are published, which assumed).
@@ -152,6 +169,7 @@ class Rig:
     damping: Damping = field(default_factory=Damping)
     labels: dict[str, int] = field(default_factory=dict)
     gravity: float = 9.81
+    static_state: str = "film_equilibrium"
     description: str = ""
     notes: dict[str, str] = field(default_factory=dict)
 
