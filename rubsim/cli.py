@@ -236,6 +236,11 @@ def simulate(
         float | None, typer.Option("--contact-stiffness", help="Override k_c, MN/m.")
     ] = None,
     initial: Annotated[str, typer.Option("--initial", help="steady or rest.")] = "steady",
+    static_state: Annotated[
+        str | None,
+        typer.Option("--static-state", help="film_equilibrium or linearised (paper eq. 25); "
+                     "default: the rig file's [static] state."),
+    ] = None,
     out: Annotated[Path | None, typer.Option("--out", help="Results file (.nc).")] = None,
     continue_from: Annotated[
         Path | None, typer.Option("--continue-from", help="Start from the end of this run.")
@@ -264,6 +269,7 @@ def simulate(
         contact_scheme=contact, motor=motor, initial=initial, settle=settle,
         clearance=None if clearance is None else clearance * 1e-6, friction=friction,
         contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+        static_state=static_state,
     )
     the_rig = load_rig(rig)
     previous = None

@@ -34,7 +34,8 @@ FASTMATH = {"reassoc", "contract", "nsz", "arcp"}
 # Layout of a contact's parameter row (ContactSpec -> float array).
 P_CLEARANCE, P_STIFFNESS, P_DAMPING, P_MU, P_RADIUS = 0, 1, 2, 3, 4
 P_NX, P_NY, P_ARC_START, P_ARC_SPAN, P_VREG = 5, 6, 7, 8, 9
-N_CONTACT_PARAMS = 10
+P_CX, P_CY = 10, 11  # seal centre (the contact origin), subtracted from d = amap u
+N_CONTACT_PARAMS = 12
 # Layout of a contact's output row.
 O_NORMAL, O_FRICTION, O_SLIDE, O_TORQUE, O_PENETRATION = 0, 1, 2, 3, 4
 N_CONTACT_OUT = 5
@@ -172,12 +173,13 @@ def contact_eval(kind, par, amap, bmap, gmap, u, vel, speed, g, ju, jv, out, loc
 
 @njit(cache=True)
 def contact_gap(kind, par, amap, c, u):  # pragma: no cover - compiled
-    """Local relative displacement ``(dx, dy)`` of contact ``c``, its length ``rho`` (0 for
-    a point contact) and the penetration ``p``; ``p <= 0`` (or ``rho == 0`` for an annular or
-    arc seal) means no force. The single source of the gap for :func:`contact_local` and the
-    quick out-of-contact test :func:`all_gaps_open`, so both decide alike, bit for bit."""
-    dx = 0.0
-    dy = 0.0
+    """Local relative displacement ``(dx, dy) = amap u - centre`` of contact ``c`` (rotor
+    relative to the seal centre), its length ``rho`` (0 for a point contact) and the
+    penetration ``p``; ``p <= 0`` (or ``rho == 0`` for an annular or arc seal) means no
+    force. The single source of the gap for :func:`contact_local` and the quick
+    out-of-contact test :func:`all_gaps_open`, so both decide alike, bit for bit."""
+    dx = -par[c, P_CX]
+    dy = -par[c, P_CY]
     for j in range(u.shape[0]):
         dx += amap[c, 0, j] * u[j]
         dy += amap[c, 1, j] * u[j]

@@ -4,8 +4,9 @@ The compiled law lives in :func:`rubsim.integrate._kernels.contact_eval`; this m
 :class:`~rubsim.integrate.specs.ContactSpec` into its three small maps over the ``m``
 non-linear DOF (see the ContactSpec docstring for the physics):
 
-* ``amap`` (2 x m): ``d = amap u``, the rotor centre relative to the seal centre,
-  ``d = (x_r - x_h - (ry_h o_z - rz_h o_y), y_r - y_h - (rz_h o_x - rx_h o_z))``;
+* ``amap`` (2 x m): ``d = amap u - centre``, the rotor centre relative to the seal centre,
+  ``d = (x_r - x_h - (ry_h o_z - rz_h o_y), y_r - y_h - (rz_h o_x - rx_h o_z)) - centre``
+  (the kernel subtracts the constant ``centre``, :attr:`ContactSpec.centre`);
 * ``bmap`` (3 x m): rows ``amap`` and ``w = rz_r' - rz_h'`` (relative spin rate);
 * ``gmap`` (m x 3): generalised force ``g = gmap (F_x, F_y, T)`` of the force ``F`` and
   torque ``T`` on the rotor, ``gmap = bmap^T`` (virtual work), with ``-1`` added on the drive
@@ -36,6 +37,8 @@ def contact_parameters(contact: ContactSpec) -> np.ndarray:
     span = contact.arc[1] - contact.arc[0]
     par[kern.P_ARC_SPAN] = span if span >= 2.0 * np.pi else span % (2.0 * np.pi)
     par[kern.P_VREG] = contact.regularisation_velocity
+    par[kern.P_CX] = contact.centre[0]
+    par[kern.P_CY] = contact.centre[1]
     return par
 
 

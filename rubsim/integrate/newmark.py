@@ -464,7 +464,7 @@ class NewmarkIntegrator:
             amap[i], bmap[i], gmap[i] = contact_maps(c, local, m, motor_local)
             par[i] = contact_parameters(c)
         kinds = np.asarray([CONTACT_KIND_CODES[c.kind] for c in self.contacts], dtype=np.int64)
-        tol_scale = max([c.clearance for c in self.contacts] + [1e-6])
+        tol_scale = max([abs(c.clearance) for c in self.contacts] + [1e-6])
         motor_kind = MOTOR_KIND_CODES[mot.kind] if mot is not None else 0
         motor_pos = int(self.iperm[int(mot.dof)]) if mot is not None else -1
         self._motor_par = np.array(

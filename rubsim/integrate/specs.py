@@ -29,9 +29,10 @@ class ContactSpec:
     Geometry and kinematics
     -----------------------
     Let ``d`` be the in-plane displacement of the rotor centre relative to the seal centre,
-    ``d = (x_r, y_r) - (u_h + theta_h x offset)_{x,y}`` (housing translation plus the small
-    rotation of the housing about its centre of mass carried to the seal centre), or simply
-    ``(x_r, y_r)`` for a rigid obstacle. The normal ``n`` and penetration ``p`` are
+    ``d = (x_r, y_r) - (u_h + theta_h x offset)_{x,y} - centre`` (housing translation plus the
+    small rotation of the housing about its centre of mass carried to the seal centre, and
+    ``centre`` the seal centre with the housing at zero displacement), or simply
+    ``(x_r, y_r) - centre`` for a rigid obstacle. The normal ``n`` and penetration ``p`` are
 
     * ``"point"``: ``n = (cos direction, sin direction)`` fixed, ``p = d . n - clearance``
       (the seed paper's eq. 22 is ``direction = 0``: our +x is the paper's y);
@@ -70,7 +71,7 @@ class ContactSpec:
         Global indices of x, y and rz of the rubbing rotor node; rz may be None when torsion
         is not modelled (the friction torque then acts on nothing: the drive is kinematic).
     clearance : float
-        Radial clearance delta, m.
+        Radial clearance delta, m; 0 or negative is a preload.
     stiffness : float
         Contact stiffness k_c, N/m.
     damping : float
@@ -89,6 +90,9 @@ class ContactSpec:
         Vector from the housing's centre of mass to the seal centre, m.
     regularisation_velocity : float
         Slide speed v_reg of the ``tanh`` friction law, m/s (> 0).
+    centre : tuple of float
+        Seal centre (x, y) in the rotor's coordinates with the housing at zero displacement,
+        m (:attr:`rubsim.analysis.static.SealInterference.contact_origin`).
     """
 
     kind: ContactKind
@@ -103,6 +107,7 @@ class ContactSpec:
     arc: tuple[float, float] = (0.0, 2.0 * np.pi)
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     regularisation_velocity: float = 1e-3
+    centre: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         if self.kind not in CONTACT_KIND_CODES:
@@ -111,8 +116,12 @@ class ContactSpec:
             raise ValueError("rotor_dofs must be (x, y, rz or None)")
         if self.housing_dofs is not None and len(self.housing_dofs) != 6:
             raise ValueError("housing_dofs must be (x, y, z, rx, ry, rz) or None")
-        if self.clearance < 0 or self.stiffness < 0 or self.damping < 0 or self.friction < 0:
-            raise ValueError("clearance, stiffness, damping and friction must be >= 0")
+        if not np.isfinite(self.clearance):
+            raise ValueError("clearance must be finite (0 or negative is a preload)")
+        if self.stiffness < 0 or self.damping < 0 or self.friction < 0:
+            raise ValueError("stiffness, damping and friction must be >= 0")
+        if len(self.centre) != 2 or not np.all(np.isfinite(self.centre)):
+            raise ValueError("centre must be two finite lengths (x, y)")
         if self.regularisation_velocity <= 0:
             raise ValueError("regularisation_velocity must be > 0")
         if len(self.offset) != 3:

@@ -53,6 +53,11 @@ class RunOptions:
     settle : float or None
         Seconds skipped by the summary statistics; None: 1 s, or a fifth of a run shorter
         than 5 s.
+    static_state : {"film_equilibrium", "linearised"} or None
+        Override of the rig's static state (``[static] state``): the journals at their film
+        equilibrium with the weight on the static reactions, or the seed paper's eq. 25
+        (weight on the linearised films, ``x_s = K(Omega)^-1 W``). The run starts from it and
+        places the seal in it.
     """
 
     duration: float
@@ -69,6 +74,7 @@ class RunOptions:
     contact_stiffness: float | None = None
     friction: float | None = None
     settle: float | None = None
+    static_state: Literal["film_equilibrium", "linearised"] | None = None
 
     def __post_init__(self) -> None:
         checks = [
@@ -86,8 +92,12 @@ class RunOptions:
             ((self.speed_rpm is None) != (self.profile is None), "speed",
              "give either a constant speed or a speed profile"),
         ]
-        for value in (self.clearance, self.contact_stiffness):
-            checks.append((value is None or value > 0, "contact override", "must be > 0"))
+        checks.append((self.static_state in (None, "film_equilibrium", "linearised"),
+                       "static_state", "must be 'film_equilibrium' or 'linearised'"))
+        checks.append((self.clearance is None or math.isfinite(self.clearance), "clearance",
+                       "must be a finite length (0 or negative is a preload)"))
+        checks.append((self.contact_stiffness is None or self.contact_stiffness > 0,
+                       "contact_stiffness", "must be > 0"))
         checks.append((self.friction is None or self.friction >= 0, "friction", "must be >= 0"))
         for ok, name, why in checks:
             if not ok:

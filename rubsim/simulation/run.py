@@ -2,9 +2,11 @@
 
 The rotor starts on its steady non-rubbing orbit plus the static deflection (the seed paper's
 step 1) or at rest in static equilibrium; the housing starts at rest in its static
-equilibrium. Weight acts with the static bearing reactions (see
-:func:`rubsim.analysis.static.static_load_vector`), so the contact clearance is measured from
-the rotor's position on the line of the journal centres.
+equilibrium. The static state is the rig's (or ``RunOptions.static_state``): the weight with
+the static bearing reactions (``"film_equilibrium"``) or alone on the linearised films
+(``"linearised"``, the paper's eq. 25), :func:`rubsim.analysis.static.static_load_vector`.
+The seal centre is placed at the start speed in that same static state
+(:func:`rubsim.analysis.static.seal_interference`), so the clearance is measured from it.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from dataclasses import replace
 import numpy as np
 import xarray as xr
 
-from rubsim.analysis.static import static_deflection, static_load_vector
+from rubsim.analysis.static import seal_interference, static_deflection, static_load_vector
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.assembly import assemble
 from rubsim.dofs import HOUSING_DOF
@@ -45,6 +47,8 @@ _PERIOD_ERROR_WARN = 0.02
 
 
 def _with_overrides(rig: Rig, opts: RunOptions) -> Rig:
+    if opts.static_state is not None:
+        rig = rig.replace(static_state=opts.static_state)
     if rig.contact is None:
         return rig
     changes = {
@@ -56,8 +60,12 @@ def _with_overrides(rig: Rig, opts: RunOptions) -> Rig:
     return rig.replace(contact=replace(rig.contact, **changes)) if changes else rig
 
 
-def contact_spec(rig: Rig) -> ContactSpec:
-    """The integrator's contact from the rig's contact and housing."""
+def contact_spec(rig: Rig, centre: tuple[float, float] = (0.0, 0.0)) -> ContactSpec:
+    """The integrator's contact from the rig's contact and housing.
+
+    ``centre`` is the seal centre with the housing at zero displacement, m
+    (:attr:`rubsim.analysis.static.SealInterference.contact_origin` at the start speed).
+    """
     c, dofs = rig.contact, rig.dofs
     housing = tuple(dofs.housing(d) for d in HOUSING_DOF) if rig.housing is not None else None
     offset = tuple(rig.housing.contact_offset) if rig.housing is not None else (0.0, 0.0, 0.0)
@@ -74,7 +82,22 @@ def contact_spec(rig: Rig) -> ContactSpec:
         arc=c.arc,
         offset=offset,
         regularisation_velocity=c.regularisation_velocity,
+        centre=(float(centre[0]), float(centre[1])),
     )
+
+
+def _seal_at_start(rig: Rig, opts: RunOptions):
+    """The seal at static equilibrium at the start speed; warns when it touches at rest."""
+    seal = seal_interference(rig, opts.start_speed)
+    if opts.rub and seal.in_contact:
+        warnings.warn(
+            f"the seal interferes with the rotor's static position by "
+            f"{seal.interference * 1e6:.4g} µm at {opts.start_speed / RPM:.6g} rpm "
+            f"({seal.static_state}, seal centre from {seal.reference}): contact from t = 0 "
+            f"with {seal.normal_force:.4g} N",
+            stacklevel=3,
+        )
+    return seal
 
 
 def drive_node(rig: Rig) -> int:
@@ -111,7 +134,8 @@ def _initial(rig: Rig, opts: RunOptions) -> tuple[np.ndarray, np.ndarray]:
     return q, v
 
 
-def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkIntegrator:
+def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
+                centre: tuple[float, float] = (0.0, 0.0)) -> NewmarkIntegrator:
     dofs = rig.dofs
     if opts.speed_rpm is not None:
         system = assemble(rig, opts.start_speed)
@@ -126,7 +150,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkInt
             s = assemble(rig, w)
             return s.M, s.C, s.K
 
-    contacts = [contact_spec(rig)] if (opts.rub and rig.contact is not None) else []
+    contacts = [contact_spec(rig, centre)] if (opts.rub and rig.contact is not None) else []
     if contacts:
         time_step_advice(system.M, system.K, contacts[0], opts.dt)
     warn_unresolved_modes(rig, opts.start_speed, opts.dt)
@@ -139,7 +163,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0) -> NewmarkInt
         matrices,
         dt=opts.dt,
         speed=speed,
-        f_static=static_load_vector(rig)[0],
+        f_static=static_load_vector(rig)[0],  # in rig.static_state, as _initial
         unbalances=unbalances,
         contacts=contacts,
         motor=_motor(rig, opts, system.M),
@@ -257,7 +281,9 @@ def simulate(
     rig = _with_overrides(rig, options)
     t_wall = wallclock.perf_counter()
     t_offset = float(continue_from.dataset.attrs["final_time"]) if continue_from else 0.0
-    integrator = _integrator(rig, options, t_offset)
+    seal = _seal_at_start(rig, options) if rig.contact is not None else None
+    centre = tuple(seal.contact_origin) if seal is not None else (0.0, 0.0)
+    integrator = _integrator(rig, options, t_offset, centre)
     if continue_from is not None:
         state = _saved_state(rig, continue_from, options)
     else:
@@ -285,7 +311,21 @@ def simulate(
         "wall_s": float(wall),
     }
     data = _build_dataset(rig, options, parts, counters)
+    data.attrs.update(_seal_attrs(rig, seal))
     return SimulationResult(data)
+
+
+def _seal_attrs(rig: Rig, seal) -> dict:
+    """The static state and the seal placement at the start speed, for the results file."""
+    out = {"static_state": rig.static_state}
+    if seal is not None:
+        out.update(
+            seal_reference=seal.reference,
+            seal_offset_m=[float(v) for v in rig.contact.offset],
+            seal_centre_m=[float(v) for v in seal.seal_centre],
+            seal_static_interference_m=float(seal.interference),
+        )
+    return out
 
 
 def _build_dataset(rig: Rig, opts: RunOptions, parts: list[NewmarkResult],
