@@ -323,7 +323,8 @@ def synthesise_orders(
 
 
 def contact_geometry(result: SimulationResult) -> dict:
-    """Seal geometry saved with the run: ``{"clearance": m, "kind": str, "direction": rad}``.
+    """Seal geometry saved with the run: ``{"clearance": m, "kind": str, "direction": rad,
+    "centre": (x, y) m, "origin": (x, y) m}``.
 
     Parameters
     ----------
@@ -333,10 +334,16 @@ def contact_geometry(result: SimulationResult) -> dict:
         contact from ``contact_kind`` and ``contact_direction`` attributes when present;
         ``options["contact"]`` may hold the same keys.
 
+        ``centre`` is the seal centre at static equilibrium in the rotor's coordinates
+        (``seal_centre_m``), ``origin`` the same with the housing at zero displacement, the
+        centre in the relative coordinates (``seal_origin_m``); runs written before the seal
+        placement have neither (the origin).
+
     Returns
     -------
     dict
         The entries found (empty when the run stored none); kind defaults to "annular".
+        A clearance <= 0 (a preload) is kept for a point contact only.
     """
     attrs = result.dataset.attrs
     stored = result.options.get("contact")
@@ -345,10 +352,13 @@ def contact_geometry(result: SimulationResult) -> dict:
         ("clearance", "clearance_m"),
         ("kind", "contact_kind"),
         ("direction", "contact_direction"),
+        ("centre", "seal_centre_m"),
+        ("origin", "seal_origin_m"),
     ):
-        if attrs.get(attr) not in (None, ""):
+        if attrs.get(attr) is not None and not (isinstance(attrs[attr], str) and not attrs[attr]):
             out[key] = attrs[attr]
-    if out.get("clearance") is not None and float(out["clearance"]) <= 0.0:
+    point = out.get("kind") == "point"
+    if out.get("clearance") is not None and float(out["clearance"]) <= 0.0 and not point:
         out.pop("clearance")
     return out
 

@@ -107,22 +107,25 @@ CLEARANCE_VIEW_SPANS = 3.0
 
 
 def _clearance_curve(
-    clearance_um: float, geometry: dict, centre: np.ndarray, reach: float
+    clearance_um: float, geometry: dict, centre: np.ndarray, reach: float,
+    seal: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Clearance points (n, 2), µm, and the points of it that should be in view.
 
     A point contact gives a line (the part in view: its foot nearest the orbit ``centre``),
-    arc and annular seals a circle about the seal centre (all of it).
+    arc and annular seals a circle about the seal centre ``seal`` (µm, default the origin;
+    all of it).
     """
+    seal = np.zeros(2) if seal is None else np.asarray(seal, float)
     if geometry.get("kind") == "point":
         d = float(geometry.get("direction", 0.0))
         normal, tangent = np.array([np.cos(d), np.sin(d)]), np.array([-np.sin(d), np.cos(d)])
-        base = clearance_um * normal
+        base = seal + clearance_um * normal
         foot = base + np.dot(centre - base, tangent) * tangent
         line = foot + np.outer(np.linspace(-reach, reach, 2), tangent)
         return line, foot[np.newaxis, :]
     phi = np.linspace(0.0, rec.TWO_PI, 361)
-    circle = clearance_um * np.column_stack((np.cos(phi), np.sin(phi)))
+    circle = seal + clearance_um * np.column_stack((np.cos(phi), np.sin(phi)))
     return circle, circle
 
 
@@ -171,8 +174,9 @@ def plot_orbit(
     orders : sequence of float
         Orders kept when ``filtered`` (default 1X).
     clearance : float, optional
-        Radial clearance, m, drawn at the contact station about the seal centre (the origin);
-        default from the run (:func:`rubsim.plots.records.contact_geometry`).
+        Radial clearance, m, drawn at the contact station about the seal centre (stored with
+        the run, else the origin); default from the run
+        (:func:`rubsim.plots.records.contact_geometry`).
     relative : bool
         At the contact station, draw the rotor relative to the seal (rotor minus housing,
         the coordinates the contact law uses) instead of the absolute rotor motion.
@@ -197,13 +201,15 @@ def plot_orbit(
     geometry = rec.contact_geometry(result)
     clearance = geometry.get("clearance") if clearance is None else clearance
     near = np.empty((0, 2))
-    if clearance and contact:
+    if clearance is not None and contact:
         c_um = clearance * rec.M_TO_UM
         centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
-        reach = 4.0 * (np.abs(points).max() + c_um)
-        curve, near = _clearance_curve(c_um, geometry, centre, reach)
+        at = np.asarray(geometry.get("origin" if relative else "centre", (0.0, 0.0)), float)
+        at = at * rec.M_TO_UM
+        reach = 4.0 * (np.abs(points).max() + abs(c_um) + np.abs(at).max())
+        curve, near = _clearance_curve(c_um, geometry, centre, reach, at)
         (seal,) = ax.plot(curve[:, 0], curve[:, 1], "k--", lw=1.0)
-        seal.set_label(f"clearance {c_um:.4g} µm about (0, 0): off view")
+        seal.set_label(f"clearance {c_um:.4g} µm about ({at[0]:.4g}, {at[1]:.4g}): off view")
     if _orbit_view(ax, points, near):
         seal.set_label(f"clearance {c_um:.4g} µm")
     frame = " relative to the seal" if relative else ""

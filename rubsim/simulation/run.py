@@ -323,6 +323,7 @@ def _seal_attrs(rig: Rig, seal) -> dict:
             seal_reference=seal.reference,
             seal_offset_m=[float(v) for v in rig.contact.offset],
             seal_centre_m=[float(v) for v in seal.seal_centre],
+            seal_origin_m=[float(v) for v in seal.contact_origin],
             seal_static_interference_m=float(seal.interference),
         )
     return out

@@ -134,3 +134,18 @@ def test_plots_do_not_use_pyplot():
         text = path.read_text(encoding="utf-8")
         assert "import matplotlib.pyplot" not in text and "import pyplot" not in text, path
         assert "plt." not in text and ".show(" not in text, path
+
+
+def test_orbit_draws_the_clearance_about_the_stored_seal_centre():
+    """A seal placed off the origin (seal_centre_m): the annular clearance circle is centred
+    on it; a preloaded point contact (clearance < 0) draws its line at centre + clearance."""
+    ds = RUB.dataset.copy(deep=True)
+    ds.attrs.update(contact_kind="annular", seal_centre_m=[10e-6, -20e-6], clearance_m=30e-6)
+    ax = td.plot_orbit(SimulationResult(ds), "seal", settle=SETTLE).axes[0]
+    (circle,) = [ln for ln in ax.lines if ln.get_label().startswith("clearance")]
+    assert np.mean(circle.get_xdata()[:-1]) == pytest.approx(10.0, abs=1e-9)
+    assert np.mean(circle.get_ydata()[:-1]) == pytest.approx(-20.0, abs=1e-9)
+    ds.attrs.update(contact_kind="point", contact_direction=0.0, clearance_m=-2e-6)
+    ax = td.plot_orbit(SimulationResult(ds), "seal", settle=SETTLE).axes[0]
+    (line,) = [ln for ln in ax.lines if ln.get_label().startswith("clearance -2")]
+    np.testing.assert_allclose(line.get_xdata(), 8.0)
