@@ -285,6 +285,10 @@ def simulate(
     if out is not None:
         result.save(out)
     summary = result.summary(options.settle_s)
+    attrs = result.dataset.attrs
+    summary["static_state"] = attrs.get("static_state", "film_equilibrium")
+    if "seal_static_interference_m" in attrs:  # positive: the seal touches at rest
+        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] * 1e6
     if summary_json:
         print_json(summary)
     else:
@@ -309,7 +313,8 @@ def _print_summary(summary: dict, out: Path | None) -> None:
 
     table = Table("quantity", "value", title="simulation summary")
     for key in ("steps", "wall_s", "dof", "contact_fraction", "contact_events",
-                "max_normal_force_n", "torsional_rms_urad", "speed_mean_rpm", "speed_ripple_rpm"):
+                "max_normal_force_n", "torsional_rms_urad", "speed_mean_rpm", "speed_ripple_rpm",
+                "static_state", "seal_static_interference_um"):
         if key in summary:
             v = summary[key]
             table.add_row(key, f"{v:.4g}" if isinstance(v, float) else str(v))

@@ -128,4 +128,10 @@ def test_cli_static_state_option():
     ok = runner.invoke(app, ["simulate", "two_disk", "--speed", "900", "--duration", "0.01",
                              "--static-state", "linearised", "--no-rub", "--summary-json"])
     assert ok.exit_code == 0, ok.output
-    json.loads(ok.stdout)
+    summary = json.loads(ok.stdout)
+    assert summary["static_state"] == "linearised"
+    assert summary["seal_static_interference_um"] == pytest.approx(-4.0)  # 4 µm clearance
+    pre = runner.invoke(app, ["simulate", "two_disk", "--speed", "900", "--duration", "0.01",
+                              "--clearance", "-1.5", "--summary-json"])
+    assert pre.exit_code == 0, pre.output
+    assert json.loads(pre.stdout)["seal_static_interference_um"] == pytest.approx(1.5)
