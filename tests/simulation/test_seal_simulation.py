@@ -61,10 +61,12 @@ def test_default_seal_reproduces_the_runs_before_seal_placement(name, rpm):
 
 
 @pytest.mark.filterwarnings("ignore::rubsim.config.loader.PreloadWarning")
-def test_preload_without_unbalance_touches_at_t0_with_kc_times_interference():
+@pytest.mark.parametrize("scheme", ["implicit", "explicit"])
+def test_preload_without_unbalance_touches_at_t0_with_kc_times_interference(scheme):
     rig = _two_disk(unbalance=False, clearance="-2 um")
     with pytest.warns(UserWarning, match=r"interferes with the rotor's static position by 2 µm"):
-        ds = simulate(rig, RunOptions(duration=0.005, speed_rpm=900, initial="rest")).dataset
+        ds = simulate(rig, RunOptions(duration=0.005, speed_rpm=900, initial="rest",
+                                      contact_scheme=scheme)).dataset
     k_c = rig.contact.stiffness
     assert ds.normal_force.values[0] == pytest.approx(k_c * 2e-6, rel=1e-9)
     assert ds.in_contact.values[0] == 1
