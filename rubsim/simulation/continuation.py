@@ -116,13 +116,13 @@ def check_continuation(rig: Rig, fingerprint: str, previous, opts: RunOptions) -
             raise ValueError(f"continue-from: {name} of DOF {bad[0]} ({dof_name}) = "
                              f"{values[bad[0]]} in the file is not finite")
     speed = saved_speed(attrs, previous.options)
-    if speed is not None and not opts.allow_speed_change:
-        if abs(opts.start_speed - speed) > SPEED_MATCH * abs(speed):
-            raise ValueError(
-                f"continue-from: the saved run ends at {speed / RPM:.6g} rpm but this run "
-                f"starts at {opts.start_speed / RPM:.6g} rpm; start at the saved speed (a "
-                f"--runup from it) or pass --allow-speed-change to jump"
-            )
+    jump = speed is not None and abs(opts.start_speed - speed) > SPEED_MATCH * abs(speed)
+    if jump and not opts.allow_speed_change:
+        raise ValueError(
+            f"continue-from: the saved run ends at {speed / RPM:.6g} rpm but this run "
+            f"starts at {opts.start_speed / RPM:.6g} rpm; start at the saved speed (a "
+            f"--runup from it) or pass --allow-speed-change to jump"
+        )
 
 
 def saved_state(rig: Rig, previous, opts: RunOptions) -> NewmarkState:

@@ -30,8 +30,9 @@ import xarray as xr
 
 from rubsim.atomic import atomic_path
 
-#: Files up to this size are read into memory on load; larger ones are read lazily.
-LOAD_WHOLE_BYTES = 64 * 2**20
+#: Files up to this size (~10 s of MODAROT at default settings) are read into memory on load;
+#: larger ones are read lazily, one variable at a time, so memory does not grow with them.
+LOAD_WHOLE_BYTES = 8 * 2**20
 
 
 def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:

@@ -126,9 +126,9 @@ class FileSink:
 
     def finish(self, final: dict, attrs: dict) -> Path:
         """Join the segments into the target (written whole or not at all); remove them."""
-        from rubsim.atomic import atomic_path
-
         import h5netcdf
+
+        from rubsim.atomic import atomic_path
 
         with atomic_path(self.target) as tmp:
             join_segments(self.segments, tmp)

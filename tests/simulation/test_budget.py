@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-import rubsim.simulation.budget as budget
 from rubsim.config.loader import load_rig
+from rubsim.simulation import budget
 from rubsim.simulation.options import RunOptions
 from rubsim.simulation.run import simulate
 
