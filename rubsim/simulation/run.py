@@ -33,6 +33,7 @@ from rubsim.integrate.specs import (
     rotor_polar_inertia,
 )
 from rubsim.model.rig import Rig
+from rubsim.simulation.advice_cache import cached_warnings
 from rubsim.simulation.budget import CHUNK_STEPS, check_fits, estimate
 from rubsim.simulation.continuation import check_continuation, rig_fingerprint, saved_state
 from rubsim.simulation.options import RPM, RunOptions
@@ -150,9 +151,14 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
 
     contacts = [contact_spec(rig, centre)] if (opts.rub and rig.contact is not None) else []
     phase("checking the time step against the modes")
-    if contacts:
-        time_step_advice(system.M, system.K, contacts[0], opts.dt)
-    warn_unresolved_modes(rig, opts.start_speed, opts.dt)
+
+    def check_time_step() -> None:
+        if contacts:
+            time_step_advice(system.M, system.K, contacts[0], opts.dt)
+        warn_unresolved_modes(rig, opts.start_speed, opts.dt)
+
+    cached_warnings((rig_fingerprint(rig), opts.start_speed, opts.dt, opts.rub,
+                     repr(contacts)), check_time_step)
     unbalances = [
         Unbalance(dofs.rotor(u.node, "x"), dofs.rotor(u.node, "y"), u.me, u.phase)
         for u in rig.unbalances
