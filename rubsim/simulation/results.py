@@ -86,6 +86,35 @@ def _load_partial(folder: Path) -> xr.Dataset:
     return ds
 
 
+#: Records read at once by the summary statistics.
+_BLOCK = 1 << 20
+
+
+def _blocks(var: xr.DataArray, start: int):
+    """A 1-D time series from index ``start`` on, in blocks (a lazily opened file is read
+    a block at a time)."""
+    n = var.sizes["time"]
+    for i in range(start, n, _BLOCK):
+        yield np.asarray(var.isel(time=slice(i, min(i + _BLOCK, n))).values)
+
+
+def _ptp(var: xr.DataArray, start: int) -> float:
+    lo, hi = np.inf, -np.inf
+    for b in _blocks(var, start):
+        lo, hi = min(lo, float(b.min())), max(hi, float(b.max()))
+    return hi - lo
+
+
+def _std(var: xr.DataArray, start: int) -> float:
+    """Standard deviation (float64, two passes)."""
+    total, n = 0.0, 0
+    for b in _blocks(var, start):
+        total, n = total + float(np.sum(b, dtype=np.float64)), n + b.size
+    mean = total / n
+    sq = sum(float(np.sum((b.astype(np.float64) - mean) ** 2)) for b in _blocks(var, start))
+    return float(np.sqrt(sq / n))
+
+
 class SimulationResult:
     """A finished time simulation.
 
@@ -117,13 +146,15 @@ class SimulationResult:
             raise FileNotFoundError(f"{path}: no such results file")
         try:
             engine = _engine(path)
-            ds = xr.open_dataset(path, engine=engine)
+            whole = path.stat().st_size <= LOAD_WHOLE_BYTES
+            # lazily: cache=False, so a variable read for a statistic is not kept afterwards
+            ds = xr.open_dataset(path, engine=engine, cache=whole)
             if "station_node" in ds.data_vars:
                 ds = ds.set_coords("station_node")
             if "time" not in ds.dims or "rig" not in ds.attrs:
                 ds.close()
                 raise ValueError("no time records or no rig attribute")
-            if path.stat().st_size <= LOAD_WHOLE_BYTES:
+            if whole:
                 with ds:
                     ds = ds.load()
         except (OSError, ValueError, TypeError, KeyError) as err:
@@ -191,8 +222,10 @@ class SimulationResult:
         """
         from rubsim.signal.contact_stats import contact_events
 
-        ds = self.after(settle)
-        dt = float(self.time[1] - self.time[0])
+        self.after(settle)  # raises when nothing is left
+        t = self.time
+        i0 = int(np.searchsorted(t, float(t[0]) + settle))  # as after(): times >= t0
+        ds = self.dataset
         counters = self.counters
         out = {
             "steps": counters.get("steps"),
@@ -201,29 +234,40 @@ class SimulationResult:
             "settle_s": settle,
         }
         if "in_contact" in ds:
-            contact = ds["in_contact"].values.astype(bool)
-            out["contact_fraction"] = float(contact.mean())
-            out["contact_events"] = contact_events(contact.astype(float))[0].size
-            out["max_normal_force_n"] = float(ds["normal_force"].max())
+            events, touching, n, last = 0, 0, 0, None
+            for block in _blocks(ds["in_contact"], i0):
+                flags = block.astype(np.int8)
+                # a contact under way at a block's first sample began there if the previous
+                # block ended out of contact (contact_events leaves it out)
+                new_at_edge = last is not None and last == 0 and flags[0] > 0
+                events += contact_events(flags)[0].size + int(new_at_edge)
+                touching += int(np.count_nonzero(flags))
+                n += flags.size
+                last = flags[-1]
+            out["contact_fraction"] = touching / n
+            out["contact_events"] = events
+            out["max_normal_force_n"] = max(float(b.max()) for b in
+                                            _blocks(ds["normal_force"], i0))
         if "rotor_displacement" in ds:
             rd = ds["rotor_displacement"]
             out["orbit_pp_um"] = {
-                st: {ax: float(np.ptp(rd.sel(station=st, axis=ax).values) * 1e6)
-                     for ax in ("x", "y")}
+                st: {ax: _ptp(rd.sel(station=st, axis=ax), i0) * 1e6 for ax in ("x", "y")}
                 for st in self.all_stations
             }
         if "housing" in ds:
             h = ds["housing"]
             out["housing_rms_um"] = {
-                ax: float(np.std(h.sel(housing_dof=ax).values) * 1e6) for ax in ("x", "y")
+                ax: _std(h.sel(housing_dof=ax), i0) * 1e6 for ax in ("x", "y")
             }
         contact_station = self.dataset.attrs.get("contact_station")
         if contact_station and "torsion" in ds:
-            tz = ds["torsion"].sel(station=contact_station).values
-            out["torsional_rms_urad"] = float(np.std(tz) * 1e6)
+            out["torsional_rms_urad"] = _std(ds["torsion"].sel(station=contact_station), i0) * 1e6
         if "drive_speed" in ds:
-            speed = ds["drive_speed"].values * 60 / (2 * np.pi)
-            out["speed_mean_rpm"] = float(speed.mean())
-            out["speed_ripple_rpm"] = float(np.ptp(speed))
+            total, n = 0.0, 0
+            for b in _blocks(ds["drive_speed"], i0):
+                total, n = total + float(np.sum(b, dtype=np.float64)), n + b.size
+            out["speed_mean_rpm"] = total / n * 60 / (2 * np.pi)
+            out["speed_ripple_rpm"] = _ptp(ds["drive_speed"], i0) * 60 / (2 * np.pi)
+        dt = float(t[1] - t[0])
         out["duration_s"] = float(self.time[-1] - self.time[0] + dt)
         return out

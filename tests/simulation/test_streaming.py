@@ -101,3 +101,23 @@ def test_sigkill_leaves_segments_readable_and_continue_carries_on(rig, tmp_path)
     a = more.dataset["rotor_displacement"].sel(station="seal").values[:, 0]
     b = ds["rotor_displacement"].sel(station="seal").values[:, -1]
     np.testing.assert_allclose(a, b, rtol=1e-6)
+
+
+def test_summary_in_blocks_equals_summary_at_once(rig, monkeypatch):
+    """The summary reads long records in blocks; small blocks give the same numbers (contact
+    events that straddle a block edge are counted once)."""
+    import rubsim.simulation.results as results
+
+    res = simulate(rig, RunOptions(duration=0.3, speed_rpm=700, dt=1e-4))
+    whole = res.summary(0.05)
+    monkeypatch.setattr(results, "_BLOCK", 97)
+    blocks = res.summary(0.05)
+    assert blocks["contact_events"] == whole["contact_events"] > 0
+    assert _flat(blocks) == pytest.approx(_flat(whole), rel=1e-9)
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        out.update(_flat(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v})
+    return out
