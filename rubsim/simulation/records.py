@@ -228,23 +228,23 @@ def run_attrs(rig: Rig, opts, counters: dict, final: NewmarkState, plan: RecordP
               fingerprint: str, complete: bool) -> dict:
     """The file attributes: rig, options, counters, contact geometry and the final state."""
     c = rig.contact
-    return dict(
-        rig=rig.name,
-        rig_hash=fingerprint,
-        options=json.dumps(opts.to_dict()),
-        counters=json.dumps(counters),
-        contact_station=plan.contact_station,
-        clearance_m=c.clearance if c is not None else 0.0,
-        contact_kind=c.kind if c is not None else "",
-        contact_direction=c.direction if c is not None else 0.0,
-        contact_arc=list(c.arc) if c is not None else [0.0, 0.0],
-        record_groups=",".join(plan.groups),
-        record_every=plan.every,
-        final_time=final.time,
-        final_angle=final.angle,
-        final_speed=final.speed,
-        final_integrator=final.integrator,
-        complete=int(complete),
-        axis_convention="x horizontal, y vertical up, spin about +z from +x towards +y",
-        software="rubsim",
-    )
+    return {
+        "rig": rig.name,
+        "rig_hash": fingerprint,
+        "options": json.dumps(opts.to_dict()),
+        "counters": json.dumps(counters),
+        "contact_station": plan.contact_station,
+        "clearance_m": c.clearance if c is not None else 0.0,
+        "contact_kind": c.kind if c is not None else "",
+        "contact_direction": c.direction if c is not None else 0.0,
+        "contact_arc": list(c.arc) if c is not None else [0.0, 0.0],
+        "record_groups": ",".join(plan.groups),
+        "record_every": plan.every,
+        "final_time": final.time,
+        "final_angle": final.angle,
+        "final_speed": final.speed,
+        "final_integrator": final.integrator,
+        "complete": int(complete),
+        "axis_convention": "x horizontal, y vertical up, spin about +z from +x towards +y",
+        "software": "rubsim",
+    }

@@ -106,7 +106,7 @@ def test_sigkill_leaves_segments_readable_and_continue_carries_on(rig, tmp_path)
 def test_summary_in_blocks_equals_summary_at_once(rig, monkeypatch):
     """The summary reads long records in blocks; small blocks give the same numbers (contact
     events that straddle a block edge are counted once)."""
-    import rubsim.simulation.results as results
+    from rubsim.simulation import results
 
     res = simulate(rig, RunOptions(duration=0.3, speed_rpm=700, dt=1e-4))
     whole = res.summary(0.05)
