@@ -349,21 +349,35 @@ def paper(
     rig: Annotated[str, typer.Option("--rig", help="Rig to study.")] = "modarot",
     duration: Annotated[float, typer.Option("--duration", help="Seconds per run.")] = 10.0,
     dt: Annotated[float, typer.Option("--dt", help="Time step, s.")] = 1e-4,
-    settle: Annotated[float, typer.Option("--settle", help="Seconds skipped by statistics.")] = 3.0,
+    settle: Annotated[
+        float,
+        typer.Option("--settle", help="Start of the statistics window, s (to the end of each run)."),
+    ] = 3.0,
     workers: Annotated[int, typer.Option("--workers", help="Parallel simulations.")] = 2,
     contact: Annotated[
-        str, typer.Option("--contact", help="implicit (rubsim) or explicit (the paper's scheme).")
-    ] = "implicit",
+        str,
+        typer.Option(
+            "--contact",
+            help="both (rubsim's implicit contact leading, the paper's explicit beside it), "
+            "implicit or explicit.",
+        ),
+    ] = "both",
     json_out: JsonOpt = False,
 ) -> None:
-    """Reproduce the seed paper's study: modal and Bode analyses, six runs, a report."""
-    from rubsim.study.paper import StudyOptions, run_paper_study
+    """Reproduce the seed paper's study: modal and Bode analyses, rub / no-rub runs, a report."""
+    from rubsim.study.paper import SCHEMES, StudyOptions, run_paper_study
 
+    if contact not in ("both", *SCHEMES):
+        raise ValueError(f"--contact must be both, implicit or explicit, got {contact!r}")
+    schemes = SCHEMES if contact == "both" else (contact,)
     opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
-                        contact_scheme=contact)
+                        contact_schemes=schemes)
     console = _console()
     if not json_out:
-        console.print(f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub), {duration:g} s each")
+        console.print(
+            f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub) x {', '.join(schemes)} contact, "
+            f"{duration:g} s each, statistics from {settle:g} s"
+        )
     stage_seen = set()
 
     def progress(stage: str, fraction: float) -> None:

@@ -20,6 +20,7 @@ baseline only absolute criteria apply (2X above 10 % of 1X, any contact); the re
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,7 +28,7 @@ from scipy.signal import detrend
 
 from rubsim.plots import records as rec
 from rubsim.signal.contact_stats import contact_statistics
-from rubsim.signal.spectrum import band_rms
+from rubsim.signal.spectrum import Spectrum, amplitude_spectrum, band_rms
 from rubsim.signal.vibration import rms_displacement_velocity_acceleration
 from rubsim.simulation.results import SimulationResult
 
@@ -82,8 +83,154 @@ SENSOR_FLOOR: dict[str, float] = {
 }
 #: A 1X amplitude below this (µm) cannot serve as the reference of a harmonic ratio.
 ORDER_REFERENCE_FLOOR_UM = 1e-3
+#: A natural frequency (torsional or housing mode) is *excited* when either
+#: (a) its free ringing shows: the spectrum *between* the running-speed harmonics peaks near
+#: it at least MODE_EXCITED_FACTOR times (+20 dB) above the median inter-harmonic level
+#: around it (a forced harmonic comb alone never does; a mode struck by irregular contacts
+#: does), or
+#: (b) its resonance lifts the forced harmonics: the largest harmonic n·1X near it is at
+#: least HARMONIC_HUMP_FACTOR times (+14 dB) the median harmonic around it (a smooth comb is
+#: within a factor 2 of its median over ±50 %; a mode damped 1 % lifts its nearest harmonic
+#: by 10 to 50 times).
+MODE_EXCITED_FACTOR = 10.0
+HARMONIC_HUMP_FACTOR = 5.0
+#: Bins within this many orders of a harmonic n·1X belong to that line (Hann main lobe and
+#: leakage); only the middle half between two harmonics counts as inter-harmonic.
+HARMONIC_GUARD_ORDERS = 0.25
+#: The mode's peak is sought within ±3 % of its frequency (rig frequencies are calibrated to
+#: 1 %, the damped hump is wider), and at least half a harmonic spacing either side, so that
+#: a harmonic and inter-harmonic bins are always inside.
+MODE_BAND = 0.03
+#: The floors are medians from f / 1.5 to 1.5 f (the inter-harmonic one at least
+#: HIGH_FREQUENCY_FLOOR_FRACTION of the spectrum's largest line: round-off is no floor).
+MODE_FLOOR_SPAN = 1.5
 
 NEEDS_BASELINE = "needs a baseline"
+
+
+# -- shared detectors (the symptom table and the paper study use these) ---------------------
+@dataclass(frozen=True)
+class ModeExcitation:
+    """Whether a natural frequency is excited, read between and on the running-speed harmonics.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Where the mode was looked for (its Newmark-apparent frequency in a simulation), Hz.
+    peak : float
+        Largest amplitude within the mode band (inter-harmonic or harmonic), spectrum units.
+    inter_peak_hz : float
+        Frequency of the largest inter-harmonic bin in the band, Hz (NaN if none).
+    inter_ratio : float
+        That bin over the median inter-harmonic amplitude from f / ``MODE_FLOOR_SPAN`` to
+        f · ``MODE_FLOOR_SPAN`` (NaN when undefined).
+    hump_order : float
+        Order of the largest harmonic in the band (NaN if none).
+    hump_ratio : float
+        That harmonic over the median harmonic amplitude in the same span.
+    excited : bool
+        ``inter_ratio >= MODE_EXCITED_FACTOR`` or ``hump_ratio >= HARMONIC_HUMP_FACTOR``.
+    """
+
+    frequency_hz: float
+    peak: float
+    inter_peak_hz: float
+    inter_ratio: float
+    hump_order: float
+    hump_ratio: float
+    excited: bool
+
+    def describe(self) -> str:
+        """The two comparisons in words, with their thresholds."""
+        fmt = lambda v: f"{v:.3g}×" if math.isfinite(v) else "n/a"
+        return (
+            f"{self.frequency_hz:.1f} Hz: between harmonics {fmt(self.inter_ratio)} the "
+            f"inter-harmonic floor (≥ ×{MODE_EXCITED_FACTOR:g} excites), harmonic "
+            f"{self.hump_order:g}X {fmt(self.hump_ratio)} the median harmonic "
+            f"(≥ ×{HARMONIC_HUMP_FACTOR:g} excites)"
+        )
+
+
+def inter_harmonic(frequency_hz: np.ndarray, speed_hz: float) -> np.ndarray:
+    """Mask of bins farther than ``HARMONIC_GUARD_ORDERS`` from every harmonic n·1X (n ≥ 0)."""
+    orders = np.asarray(frequency_hz) / speed_hz
+    return np.abs(orders - np.round(orders)) > HARMONIC_GUARD_ORDERS
+
+
+def _harmonic_lines(spec: Spectrum, speed_hz: float, lo: float, hi: float):
+    """(order, amplitude) of each harmonic n·1X in [lo, hi] Hz: the largest bin within ±1 bin."""
+    f, a = spec.frequency_hz, spec.amplitude
+    df = f[1] - f[0]
+    out = []
+    for n in range(max(1, int(np.ceil(lo / speed_hz))), int(np.floor(hi / speed_hz)) + 1):
+        i = int(round(n * speed_hz / df))
+        if i + 1 < f.size:
+            out.append((n, float(a[max(i - 1, 0):i + 2].max())))
+    return out
+
+
+def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> ModeExcitation:
+    """Is the mode at ``frequency_hz`` excited? Free ringing between the harmonics, or a hump
+    of the harmonics around it (see ``MODE_EXCITED_FACTOR``, ``HARMONIC_HUMP_FACTOR``).
+
+    Parameters
+    ----------
+    spec : Spectrum
+        Amplitude spectrum of the record (whole revolutions, Hann window).
+    frequency_hz : float
+        Natural frequency, Hz (at Newmark's apparent frequency for a simulated record).
+    speed_hz : float
+        Running speed, Hz.
+    """
+    f, a = spec.frequency_hz, spec.amplitude
+    half = max(MODE_BAND * frequency_hz, 0.5 * speed_hz)
+    lo, hi = frequency_hz / MODE_FLOOR_SPAN, frequency_hz * MODE_FLOOR_SPAN
+    between = inter_harmonic(f, speed_hz)
+    near = between & (np.abs(f - frequency_hz) <= half)
+    around = between & (f >= lo) & (f <= hi)
+    nan = math.nan
+    inter_hz, inter_ratio, peak = nan, nan, nan
+    if near.any() and around.any():
+        i = np.flatnonzero(near)[np.argmax(a[near])]
+        # round-off and leakage below -80 dB of the largest line are no vibration
+        floor = max(float(np.median(a[around])), HIGH_FREQUENCY_FLOOR_FRACTION * a[1:].max())
+        inter_hz, peak = float(f[i]), float(a[i])
+        inter_ratio = peak / floor if floor > 0 else math.inf
+    lines = _harmonic_lines(spec, speed_hz, lo, hi)
+    close = [(n, v) for n, v in lines if abs(n * speed_hz - frequency_hz) <= half]
+    hump_order, hump_ratio = nan, nan
+    if close and len(lines) >= 3:
+        hump_order, top = max(close, key=lambda nv: nv[1])
+        median = float(np.median([v for _, v in lines]))
+        hump_ratio = top / median if median > 0 else math.inf
+        peak = top if not math.isfinite(peak) else max(peak, top)
+    excited = (math.isfinite(inter_ratio) and inter_ratio >= MODE_EXCITED_FACTOR) or (
+        math.isfinite(hump_ratio) and hump_ratio >= HARMONIC_HUMP_FACTOR
+    )
+    return ModeExcitation(
+        float(frequency_hz), peak, inter_hz, inter_ratio, float(hump_order), hump_ratio,
+        bool(excited),
+    )
+
+
+def whole_revolutions(theta: np.ndarray) -> np.ndarray:
+    """Mask of the samples covering a whole number of revolutions from the first one."""
+    revs = np.floor((theta[-1] - theta[0]) / (2.0 * np.pi))
+    return theta - theta[0] < revs * 2.0 * np.pi if revs >= 1 else np.ones(theta.size, bool)
+
+
+def torsion_spectrum(result: SimulationResult, station: str, settle: float | None) -> Spectrum:
+    """Hann spectrum of the linearly detrended torsion at ``station`` (whole revolutions), µrad."""
+    keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
+    tz = detrend(rec.torsion_urad(result, station, settle)[keep], type="linear")
+    return amplitude_spectrum(tz, result.sample_rate, "hann", unit="µrad")
+
+
+def housing_spectrum(result: SimulationResult, axis: str, settle: float | None) -> Spectrum:
+    """Hann spectrum of the housing displacement along ``axis`` (whole revolutions), µm."""
+    keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
+    values = rec.housing_record(result, axis, settle)[0][keep]
+    return amplitude_spectrum(values - values.mean(), result.sample_rate, "hann", unit="µm")
 _AXES = ("x", "y")
 _ORDER_NAMES = {2.0: "2x", 3.0: "3x", 4.0: "4x", 0.5: "half_x", 1.0 / 3.0: "third_x"}
 _ORDER_TEXT = {2.0: "2X", 3.0: "3X", 4.0: "4X", 0.5: "½X", 1.0 / 3.0: "⅓X"}
@@ -133,8 +280,10 @@ class _Measure:
     probe: str
     value: float
     unit: str
-    rule: str  # "change", "line", "subline", "growth", "hf", "contact", "bouncing"
+    rule: str  # "change", "line", "subline", "growth", "hf", "contact", "bouncing", "mode"
     floor: float = 0.0
+    excitation: ModeExcitation | None = None  # "mode": the detector's reading
+    level: float = math.nan  # "mode": torsional RMS of the station, µrad
 
     @property
     def key(self) -> str:
@@ -248,11 +397,36 @@ def _contact_measures(result: SimulationResult, settle: float | None) -> list:
     ]
 
 
-def _measures(result: SimulationResult, settle: float | None) -> list[_Measure]:
+def _mode_measures(
+    result: SimulationResult, settle: float | None, torsional_hz: Sequence[float]
+) -> list:
+    """Inter-harmonic peak (µrad) and prominence of each torsional mode at the contact station."""
+    if not torsional_hz:
+        return []
+    station = str(result.dataset.attrs.get("contact_station") or result.stations[0])
+    spec = torsion_spectrum(result, station, settle)
+    speed = rec.mean_speed_hz(result, settle)
+    level = _detrended_rms(rec.torsion_urad(result, station, settle))
+    out = []
+    for k, f in enumerate(torsional_hz, 1):
+        ex = mode_excitation(spec, f, speed)
+        out.append(
+            _Measure(
+                f"torsional_mode_{k}", station, ex.peak, "µrad (peak)", "mode",
+                SENSOR_FLOOR["µrad RMS"], excitation=ex, level=level,
+            )
+        )
+    return out
+
+
+def _measures(
+    result: SimulationResult, settle: float | None, torsional_hz: Sequence[float] = ()
+) -> list[_Measure]:
     return (
         _lateral_measures(result, settle)
         + _housing_measures(result, settle)
         + _torsion_speed_measures(result, settle)
+        + _mode_measures(result, settle, torsional_hz)
         + _contact_measures(result, settle)
     )
 
@@ -301,7 +475,26 @@ def _judge_growth(m: _Measure, base: float | None, factor: float) -> tuple[bool,
     return ratio > factor, f"×{ratio:.3g} the baseline (threshold ×{factor:g})"
 
 
+def _judge_mode(m: _Measure, base: float | None) -> tuple[bool, str]:
+    """A torsional mode excited (:func:`mode_excitation`), the torsion above the sensor floor,
+    and (with a baseline) its peak more than ``LINE_GROWTH_FACTOR`` times the baseline's."""
+    ex = m.excitation
+    text = ex.describe() if ex is not None else "not measured"
+    if ex is None or not ex.excited:
+        return False, text
+    if not (_finite(m.level) and m.level > m.floor):
+        return False, f"{text}; torsional RMS {m.level:.3g} µrad not above the floor {m.floor:g}"
+    if base is None or not _finite(base) or base <= 0.0:
+        return True, text
+    ratio = m.value / base
+    return ratio > LINE_GROWTH_FACTOR, (
+        f"{text}; ×{ratio:.3g} the baseline's peak (threshold ×{LINE_GROWTH_FACTOR:g})"
+    )
+
+
 def _judge(m: _Measure, base: float | None) -> tuple[bool, str]:
+    if m.rule == "mode":
+        return _judge_mode(m, base)
     if m.rule == "change":
         return _judge_change(m, base)
     if m.rule in ("line", "subline"):
@@ -338,6 +531,7 @@ def symptom_table(
     result: SimulationResult,
     baseline: SimulationResult | None = None,
     settle: float | None = None,
+    torsional_hz: Sequence[float] = (),
 ) -> list[Symptom]:
     """Rub symptoms of a run, judged against a no-rub baseline when one is given.
 
@@ -350,6 +544,10 @@ def symptom_table(
     settle : float, optional
         Seconds skipped at the start of each run before measuring, s (default: a fifth of
         each record, :func:`rubsim.simulation.options.default_settle`).
+    torsional_hz : sequence of float, optional
+        Torsional natural frequencies, Hz, to test at the contact station (give the
+        Newmark-apparent ones for a simulated run): a mode is excited when it stands
+        ``MODE_EXCITED_FACTOR`` above the spectrum between the running-speed harmonics.
 
     Returns
     -------
@@ -360,11 +558,15 @@ def symptom_table(
     """
     if baseline is not None:
         _check_comparable(result, baseline)
-    measures = _measures(result, settle)
+    measures = _measures(result, settle, torsional_hz)
     touches = any(m.name == "contact_fraction" and m.value > 0.0 for m in measures)
     if not touches:
         measures = [m for m in measures if m.rule not in ("contact", "bouncing")]
-    base = None if baseline is None else {m.key: m.value for m in _measures(baseline, settle)}
+    base = (
+        None
+        if baseline is None
+        else {m.key: m.value for m in _measures(baseline, settle, torsional_hz)}
+    )
     table = []
     for m in measures:
         value = None if base is None else base.get(m.key)
@@ -396,6 +598,8 @@ def describe(symptom: Symptom) -> str:
     }
     if name in fixed:
         return fixed[name]
+    if name.startswith("torsional_mode_"):
+        return f"torsional mode {name.rsplit('_', 1)[1]}"
     stem, axis = name.rsplit("_", 1)
     if stem == "orbit_pp":
         return f"orbit pk-pk, {axis}"

@@ -1,28 +1,25 @@
 """The seed paper's qualitative findings, each checked on a pair of runs (rub / no rub).
 
-Every check returns a :class:`Finding` with the measured evidence and ``held`` True/False;
-its thresholds are named constants with the reason next to them.
+Every check returns a :class:`Finding` with the measured evidence, ``held`` True/False and the
+figures a reader checks it on. The checks that are also symptoms (orbit change, new
+harmonics, high-frequency content, torsional and housing excitation) read the symptom table
+of :mod:`rubsim.report.symptoms`, with its named thresholds, so that ``rubsim paper`` and
+``rubsim report`` can never judge one run differently. Thresholds that only the paper's
+statements need (contacts per arc, settling, force ratio) are named here.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from rubsim.integrate.advice import newmark_apparent_frequency
+from rubsim.plots import records as rec
+from rubsim.report import symptoms as sym
 from rubsim.signal.contact_stats import contact_statistics
-from rubsim.signal.orders import harmonic_vectors
-from rubsim.signal.spectrum import Spectrum, amplitude_spectrum, band_rms
 from rubsim.simulation.results import SimulationResult
 
-#: A harmonic "added by rub" must be at least this many times its no-rub level ...
-NEW_LINE_FACTOR = 10.0
-#: ... and at least this fraction of 1X (a probe would not resolve less).
-NEW_LINE_FLOOR = 0.005
-#: Orbit change that counts as "shrinks" or "grows" (2 %: far beyond the integrator's error,
-#: within what a proximity probe resolves on a 10 µm orbit).
-ORBIT_CHANGE = 0.02
 #: The paper's "2 to 4 contacts per rubbing arc", allowing half a contact either side.
 CONTACTS_PER_ARC_700 = (1.5, 4.5)
 #: "Nearly constant peak force": coefficient of variation of per-arc peaks below this.
@@ -31,12 +28,20 @@ PEAK_FORCE_CV = 0.2
 ONCE_PER_REV = (0.8, 1.2)
 #: Relative band around the quasi-steady level of the per-revolution peak force.
 STEADY_BAND = 0.1
+#: The quasi-steady level is the median per-revolution peak of the last second ...
+STEADY_LEVEL_TAIL_S = 1.0
+#: ... and a run has settled only if the peaks then stay in the band for at least 2 s (twice
+#: the stretch the level is taken from: a slow drift cannot pass for a steady state).
+STEADY_MIN_S = 2.0
 #: The paper's "about 3 s" for the quasi-steady state, read as 1.5 to 6 s.
 STEADY_AFTER_S = (1.5, 6.0)
-#: A natural frequency is "excited" when the line within this relative band is this many
-#: times above the spectrum's median level around it.
-LINE_BAND = 0.04
-EXCITED_FACTOR = 3.0
+#: The paper's "ratio of contact force to static bearing load ... around 0.05", read as
+#: 0.03 to 0.08 (issue 8's target band).
+FORCE_RATIO_RANGE = (0.03, 0.08)
+#: Largest factor between paper and rubsim flagged as a misfit (must), and the aim.
+MISFIT_FACTOR = 2.0
+AIM_FACTOR = 1.5
+NOT_SETTLED = "not settled within the run"
 
 
 @dataclass(frozen=True)
@@ -51,89 +56,101 @@ class Finding:
     held : bool
     evidence : str
         The numbers behind the verdict.
+    figures : tuple of str
+        Figure files (in the report folder) the evidence can be checked on.
     """
 
     speed_rpm: float | None
     claim: str
     held: bool
     evidence: str
+    figures: tuple[str, ...] = ()
+
+
+def figure_file(stem: str, speed_rpm: float, scheme: str = "implicit") -> str:
+    """File name of a per-speed study figure, e.g. ``orbit_bearing1_700rpm.png``."""
+    tail = "" if scheme == "implicit" else f"_{scheme}"
+    return f"{stem}_{speed_rpm:g}rpm{tail}.png"
+
+
+SymptomTable = dict[str, sym.Symptom]
+
+
+def symptom_index(table: list[sym.Symptom]) -> SymptomTable:
+    """The symptom table keyed by ``name_probe``."""
+    return {s.key: s for s in table}
 
 
 def _axis(result: SimulationResult, station: str, axis: str, settle: float) -> np.ndarray:
-    ds = result.after(settle)
-    return ds["rotor_displacement"].sel(station=station, axis=axis).values
+    return rec.lateral_um(result, station, axis, settle)
 
 
 def orbit_ratio(rub: SimulationResult, base: SimulationResult, station: str,
                 settle: float) -> float:
-    """Peak-to-peak orbit size with rub over without, largest of the two axes."""
+    """Peak-to-peak orbit size with rub over without, larger of the two axes."""
     size = lambda r: max(np.ptp(_axis(r, station, a, settle)) for a in ("x", "y"))
     return float(size(rub) / size(base))
 
 
-def check_orbit_change(rub, base, speed_rpm, critical_rpm, settle, stations) -> Finding:
-    """Below the critical the bearing orbits shrink with rub, above it they grow."""
-    ratios = {st: orbit_ratio(rub, base, st, settle) for st in stations}
+def check_orbit_change(table: SymptomTable, speed_rpm, critical_rpm, stations,
+                       scheme: str = "implicit") -> Finding:
+    """Below the critical the bearing orbits shrink with rub, above it they grow.
+
+    Held when, at every station and in both axes, the pk-pk orbit symptom is present
+    (change beyond ``ORBIT_CHANGE_THRESHOLD``) in the expected direction.
+    """
     below = speed_rpm < critical_rpm
-    held = all(r < 1 - ORBIT_CHANGE for r in ratios.values()) if below else all(
-        r > 1 + ORBIT_CHANGE for r in ratios.values())
+    held, ev = True, []
+    for st in stations:
+        for axis in ("x", "y"):
+            s = table[f"orbit_pp_{axis}_{st}"]
+            ratio = s.value / s.baseline if s.baseline else math.nan
+            right_way = ratio < 1.0 if below else ratio > 1.0
+            held &= bool(s.present and right_way)
+            ev.append(f"{st} {axis} {ratio:.3f}×")
     claim = ("bearing orbits shrink with rub (below the critical)" if below
              else "bearing orbits grow with rub (above the critical)")
-    ev = ", ".join(f"{st} {r:.3f}×" for st, r in ratios.items())
-    return Finding(speed_rpm, claim, held, f"orbit size rub / no rub: {ev}")
+    evidence = (f"pk-pk rub / no rub: {', '.join(ev)} (a change counts beyond "
+                f"±{sym.ORBIT_CHANGE_THRESHOLD:.0%})")
+    figs = tuple(figure_file(f"orbit_{st}", speed_rpm, scheme) for st in stations)
+    return Finding(speed_rpm, claim, held, evidence, figs)
 
 
-def harmonic_ratios(result: SimulationResult, station: str, axis: str, settle: float,
-                    orders=(1, 2, 3)) -> dict[int, float]:
-    """Amplitude of each order relative to 1X at one probe."""
-    fs = result.sample_rate
-    speed_hz = float(np.mean(result.after(settle)["nominal_speed"].values)) / (2 * np.pi)
-    hv = harmonic_vectors(_axis(result, station, axis, settle), fs, speed_hz, orders=orders)
-    one = abs(hv.vector(1))
-    return {k: abs(hv.vector(k)) / one for k in orders}
-
-
-def check_new_harmonics(rub, base, speed_rpm, settle, station="bearing2") -> Finding:
-    """Rub adds 2X, 3X, ... that are absent without contact."""
+def check_new_harmonics(table: SymptomTable, speed_rpm, station="bearing2",
+                        scheme: str = "implicit") -> Finding:
+    """Rub adds 2X and 3X (both axes) that are absent without contact (symptom rule)."""
     ev, held = [], True
     for axis in ("x", "y"):
-        r, b = harmonic_ratios(rub, station, axis, settle), harmonic_ratios(base, station, axis,
-                                                                            settle)
-        for k in (2, 3):
-            new = r[k] >= NEW_LINE_FLOOR and r[k] >= NEW_LINE_FACTOR * b[k]
-            held &= bool(new)
-            ev.append(f"{k}X/1X {axis}: {100 * r[k]:.2f} % (no rub {100 * b[k]:.4f} %)")
-    return Finding(speed_rpm, f"rub adds 2X and 3X at {station}", held, "; ".join(ev))
+        for k in ("2x", "3x"):
+            s = table[f"ratio_{k}_{axis}_{station}"]
+            held &= s.present
+            base = "–" if s.baseline is None else f"{s.baseline:.4f}"
+            ev.append(f"{k.upper()}/1X {axis}: {s.value:.2f} % (no rub {base} %)")
+    rule = (f"present when ≥ {sym.LINE_MIN_PERCENT:g} % of 1X and > "
+            f"{sym.LINE_GROWTH_FACTOR:g}× the no-rub ratio")
+    figs = tuple(figure_file(f"spectrum_{station}_{a}", speed_rpm, scheme) for a in ("y", "x"))
+    return Finding(speed_rpm, f"rub adds 2X and 3X at {station}", bool(held),
+                   "; ".join(ev) + f" ({rule})", figs)
 
 
-def _spectrum(values: np.ndarray, fs: float) -> Spectrum:
-    return amplitude_spectrum(values - np.mean(values), fs, window="hann")
-
-
-def high_frequency_rms(result: SimulationResult, station: str, axis: str, settle: float,
-                       above_orders: float = 5.5) -> float:
-    """RMS of a probe above ``above_orders`` times the speed, same units as the record."""
-    x = _axis(result, station, axis, settle)
-    speed_hz = float(np.mean(result.after(settle)["nominal_speed"].values)) / (2 * np.pi)
-    fs = result.sample_rate
-    return band_rms(x, fs, above_orders * speed_hz, fs / 2.0)
-
-
-def check_high_frequency(rub, base, speed_rpm, settle, station="bearing2") -> Finding:
+def check_high_frequency(table: SymptomTable, speed_rpm, station="bearing2",
+                         scheme: str = "implicit") -> Finding:
     """Rub adds higher-frequency content (noise) that is absent without contact."""
-    r = max(high_frequency_rms(rub, station, a, settle) for a in ("x", "y"))
-    b = max(high_frequency_rms(base, station, a, settle) for a in ("x", "y"))
-    held = r > NEW_LINE_FACTOR * b
-    return Finding(speed_rpm, f"rub adds content above 5.5X at {station}", held,
-                   f"RMS above 5.5X: {r * 1e6:.4g} µm with rub, {b * 1e6:.4g} µm without")
+    rows = [table[f"hf_rms_{a}_{station}"] for a in ("x", "y")]
+    held = any(s.present for s in rows)
+    ev = "; ".join(f"{a}: {s.value:.4g} µm with rub, {s.baseline:.4g} µm without ({s.detail})"
+                   for a, s in zip(("x", "y"), rows, strict=True))
+    figs = tuple(figure_file(f"spectrum_{station}_{a}", speed_rpm, scheme) for a in ("y", "x"))
+    return Finding(speed_rpm, f"rub adds content above {sym.HIGH_FREQUENCY_START_ORDER:g}X at "
+                   f"{station}", bool(held), f"RMS above {sym.HIGH_FREQUENCY_START_ORDER:g}X, "
+                   + ev, figs)
 
 
 def contact_stats(result: SimulationResult, settle: float):
     """Contact statistics of the settled record."""
     ds = result.after(settle)
-    dt = float(result.time[1] - result.time[0])
-    return contact_statistics(ds["normal_force"].values, dt,
-                              shaft_angle=ds["shaft_angle"].values)
+    return contact_statistics(ds["normal_force"].values, 1.0 / result.sample_rate,
+                              shaft_angle=rec.shaft_angle_rad(result, settle))
 
 
 def _arc_peaks(result: SimulationResult, settle: float) -> np.ndarray:
@@ -147,94 +164,163 @@ def _arc_peaks(result: SimulationResult, settle: float) -> np.ndarray:
     return np.asarray(peaks)
 
 
-def check_intermittent(rub, speed_rpm, settle) -> Finding:
+def check_intermittent(rub, speed_rpm, settle, scheme: str = "implicit") -> Finding:
     """Below the critical: 2-4 contacts per rubbing arc with a nearly constant peak force."""
     stats = contact_stats(rub, settle)
     peaks = _arc_peaks(rub, settle)
     cv = float(np.std(peaks) / np.mean(peaks)) if peaks.size else float("nan")
     lo, hi = CONTACTS_PER_ARC_700
     held = bool(lo <= stats.contacts_per_arc <= hi and cv < PEAK_FORCE_CV)
+    mean = f"{np.mean(peaks):.3g}" if peaks.size else "–"
     return Finding(speed_rpm, "2-4 contacts per rubbing arc, nearly constant peak force", held,
-                   f"{stats.contacts_per_arc:.2f} contacts per arc (distribution "
-                   f"{np.bincount(stats.events_per_arc).tolist()}), per-arc peak force "
-                   f"{np.mean(peaks):.3g} N ± {100 * cv:.1f} %")
+                   f"{stats.contacts_per_arc:.2f} contacts per arc (wanted {lo:g}-{hi:g}; "
+                   f"arcs with 0, 1, 2, ... contacts: {np.bincount(stats.events_per_arc).tolist()}"
+                   f"), per-arc peak force {mean} N ± {100 * cv:.1f} % (wanted < "
+                   f"{100 * PEAK_FORCE_CV:.0f} %)",
+                   (figure_file("contact_force", speed_rpm, scheme),
+                    figure_file("peak_force", speed_rpm, scheme)))
 
 
-def check_continuous(rub, speed_rpm, settle) -> Finding:
+def check_continuous(rub, speed_rpm, settle, scheme: str = "implicit") -> Finding:
     """Near the critical: contact continuous during rubbing, once per revolution."""
     stats = contact_stats(rub, settle)
     lo, hi = ONCE_PER_REV
-    held = bool(lo <= stats.events_per_rev <= hi and stats.contacts_per_arc <= 1.2)
+    held = bool(lo <= stats.events_per_rev <= hi and stats.contacts_per_arc <= hi)
     return Finding(speed_rpm, "contact continuous, once per revolution", held,
-                   f"{stats.events_per_rev:.2f} events per revolution, "
+                   f"{stats.events_per_rev:.2f} events per revolution (wanted {lo:g}-{hi:g}), "
                    f"{stats.contacts_per_arc:.2f} contacts per arc, in contact "
-                   f"{100 * stats.contact_fraction:.1f} % of the time")
+                   f"{100 * stats.contact_fraction:.1f} % of the time",
+                   (figure_file("contact_force", speed_rpm, scheme),))
 
 
+# -- settling ---------------------------------------------------------------------------------
 def per_revolution_peaks(result: SimulationResult) -> tuple[np.ndarray, np.ndarray]:
-    """Largest normal force in each revolution, and the revolution's start time."""
-    angle = result.dataset["shaft_angle"].values
-    rev = np.floor(angle / (2 * np.pi)).astype(int)
-    force = result.dataset["normal_force"].values
-    t = result.time
+    """Largest normal force in each *complete* revolution of the whole run, and its start time.
+
+    A partial last revolution is dropped: its peak may not have come yet.
+    """
+    theta = np.unwrap(result.dataset["shaft_angle"].values)
+    rev = np.floor((theta - theta[0]) / (2 * np.pi)).astype(int)
+    complete = int(np.floor((theta[-1] - theta[0]) / (2 * np.pi) + 1e-9))
+    keep = rev < complete
+    if complete < 1:
+        return np.empty(0), np.empty(0)
+    rev, force, t = rev[keep], result.dataset["normal_force"].values[keep], result.time[keep]
     starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
-    peaks = np.maximum.reduceat(force, starts)
-    return t[starts], peaks
+    return t[starts], np.maximum.reduceat(force, starts)
 
 
-def settling_time(result: SimulationResult, tail_s: float = 2.0) -> float:
-    """Time after which the per-revolution peak force stays within ±10 % of its final level."""
+@dataclass(frozen=True)
+class Settling:
+    """When the per-revolution peak normal force settles into its quasi-steady band.
+
+    Attributes
+    ----------
+    time_s : float or None
+        Start of the first revolution from which every later one stays within
+        ±``STEADY_BAND`` of the level; None when that stretch is shorter than
+        ``STEADY_MIN_S`` (not settled within the run).
+    level_n : float
+        Quasi-steady level: median peak of the revolutions in the last ``STEADY_LEVEL_TAIL_S``.
+    outside_fraction : float
+        Fraction of the complete revolutions outside the band.
+    revolutions : int
+        Complete revolutions.
+    """
+
+    time_s: float | None
+    level_n: float
+    outside_fraction: float
+    revolutions: int
+
+    def describe(self) -> str:
+        """The result in words, with the band and the level."""
+        if self.revolutions == 0 or not self.level_n > 0:
+            return "no contact in the last second: no steady contact level"
+        when = (f"within ±{100 * STEADY_BAND:.0f} % of {self.level_n:.3g} N from "
+                f"t = {self.time_s:.2f} s" if self.time_s is not None else
+                f"{NOT_SETTLED} (±{100 * STEADY_BAND:.0f} % of the last-second level "
+                f"{self.level_n:.3g} N not held for {STEADY_MIN_S:g} s before the end)")
+        return (f"per-revolution peak force {when}; {100 * self.outside_fraction:.0f} % of "
+                f"{self.revolutions} revolutions outside the band")
+
+
+def settling(result: SimulationResult) -> Settling:
+    """Settling of the per-revolution peak normal force over the whole run."""
     t, peaks = per_revolution_peaks(result)
-    final = np.mean(peaks[t >= t[-1] - tail_s])
-    if final <= 0:
-        return float("nan")
-    outside = np.flatnonzero(np.abs(peaks - final) > STEADY_BAND * final)
-    return float(t[outside[-1] + 1]) if outside.size and outside[-1] + 1 < t.size else float(
-        t[0])
+    if t.size == 0:
+        return Settling(None, math.nan, math.nan, 0)
+    end = float(result.time[-1])
+    level = float(np.median(peaks[t >= t[-1] - STEADY_LEVEL_TAIL_S]))
+    if level <= 0:
+        return Settling(None, level, math.nan, int(t.size))
+    outside = np.abs(peaks - level) > STEADY_BAND * level
+    frac = float(outside.mean())
+    if outside[-1]:
+        return Settling(None, level, frac, int(t.size))
+    last = np.flatnonzero(outside)
+    ts = float(t[last[-1] + 1]) if last.size else float(t[0])
+    return Settling(ts if end - ts >= STEADY_MIN_S else None, level, frac, int(t.size))
 
 
-def check_settling(rub, speed_rpm) -> Finding:
+def settling_time(result: SimulationResult) -> float | None:
+    """Time, s, after which the per-revolution peak force stays within ±10 % of its
+    quasi-steady level for good; None when it does not settle within the run."""
+    return settling(result).time_s
+
+
+def check_settling(rub, speed_rpm, scheme: str = "implicit") -> Finding:
     """Near the critical, a quasi-steady state is reached only after about 3 s."""
-    ts = settling_time(rub)
+    s = settling(rub)
     lo, hi = STEADY_AFTER_S
-    held = bool(lo <= ts <= hi)
-    return Finding(speed_rpm, "quasi-steady contact only after about 3 s", held,
-                   f"per-revolution peak force within ±{100 * STEADY_BAND:.0f} % of its final "
-                   f"level from t = {ts:.2f} s")
+    held = s.time_s is not None and lo <= s.time_s <= hi
+    return Finding(speed_rpm, "quasi-steady contact only after about 3 s", bool(held),
+                   f"{s.describe()} (wanted settling between {lo:g} and {hi:g} s)",
+                   (figure_file("peak_force", speed_rpm, scheme),))
 
 
-def line_prominence(spec: Spectrum, f: float) -> float:
-    """Largest line within ±4 % of ``f`` over the median level from f/2 to 2f."""
-    fr, a = spec.frequency_hz, spec.amplitude
-    near = np.abs(fr - f) <= LINE_BAND * f
-    around = (fr >= 0.5 * f) & (fr <= 2.0 * f)
-    if not near.any() or not around.any():
-        return 0.0
-    floor = np.median(a[around])
-    return float(a[near].max() / floor) if floor > 0 else float("inf")
-
-
-def check_torsional_modes(rub, speed_rpm, settle, station, torsional_hz, dt) -> Finding:
-    """The rub excites the first three torsional modes (at Newmark's apparent frequency)."""
-    tz = rub.after(settle)["torsion"].sel(station=station).values
-    spec = _spectrum(tz - np.polyval(np.polyfit(np.arange(tz.size), tz, 1),
-                                     np.arange(tz.size)), rub.sample_rate)
+# -- resonances ------------------------------------------------------------------------------
+def check_torsional_modes(table: SymptomTable, speed_rpm, station, torsional_hz,
+                          apparent_hz, scheme: str = "implicit") -> Finding:
+    """The rub excites the first three torsional modes (the symptoms ``torsional_mode_k``,
+    looked for at Newmark's apparent frequencies)."""
     ev, held = [], len(torsional_hz) >= 3
     if not held:
         ev.append(f"only {len(torsional_hz)} torsional modes found")
-    for f in torsional_hz[:3]:
-        fa = newmark_apparent_frequency(f, dt)
-        p = line_prominence(spec, fa)
-        held &= p >= EXCITED_FACTOR
-        ev.append(f"{f:.1f} Hz (seen at {fa:.1f}): {p:.1f}× the local level")
-    return Finding(speed_rpm, "first three torsional modes excited", bool(held), "; ".join(ev))
+    for k, (f, fa) in enumerate(zip(torsional_hz[:3], apparent_hz[:3], strict=True), 1):
+        s = table.get(f"torsional_mode_{k}_{station}")
+        present = bool(s is not None and s.present)
+        held &= present
+        ev.append(f"mode {k} {f:.1f} Hz (seen at {fa:.1f} Hz): "
+                  + ("not measured" if s is None else s.detail))
+    rms = table.get(f"torsion_rms_{station}")
+    if rms is not None:
+        ev.append(f"torsional RMS {rms.value:.3g} µrad ({rms.detail})")
+    return Finding(speed_rpm, "first three torsional modes excited", bool(held), "; ".join(ev),
+                   (figure_file("torsion", speed_rpm, scheme),))
 
 
-def check_housing_modes(rub, speed_rpm, settle, housing_x_hz) -> Finding:
-    """The housing responds at its natural frequency (horizontal)."""
-    hx = rub.after(settle)["housing"].sel(housing_dof="x").values
-    spec = _spectrum(hx, rub.sample_rate)
-    p = line_prominence(spec, housing_x_hz)
-    return Finding(speed_rpm, "housing responds at its natural frequency", bool(
-        p >= EXCITED_FACTOR), f"horizontal housing line at {housing_x_hz:.2f} Hz: {p:.1f}× "
-        "the local level")
+def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_hz,
+                        scheme: str = "implicit") -> Finding:
+    """The housing responds at its horizontal natural frequency: an inter-harmonic peak there
+    (the same detector as the torsional modes) and housing RMS above the sensor floor."""
+    ex = sym.mode_excitation(sym.housing_spectrum(rub, "x", settle), housing_x_hz,
+                             rec.mean_speed_hz(rub, settle))
+    disp = table["housing_disp_rms_x_housing"]
+    held = ex.excited and disp.value > sym.SENSOR_FLOOR["µm RMS"]
+    return Finding(speed_rpm, "housing responds at its natural frequency", bool(held),
+                   f"horizontal housing mode at {ex.describe()}; housing RMS {disp.value:.3g} µm "
+                   f"(floor {sym.SENSOR_FLOOR['µm RMS']:g} µm)",
+                   (figure_file("housing", speed_rpm, scheme),))
+
+
+def check_force_ratio(force_ratio: float, peak_n: float, load_n: float, speed_rpm,
+                      scheme: str = "implicit") -> Finding:
+    """Contact force about 0.05 of the static bearing load (paper, 700 rpm discussion)."""
+    lo, hi = FORCE_RATIO_RANGE
+    held = bool(math.isfinite(force_ratio) and lo <= force_ratio <= hi)
+    return Finding(speed_rpm, "contact force ≈ 0.05 of the static bearing load", held,
+                   f"peak normal force {peak_n:.3g} N / static load {load_n:.4g} N of the more "
+                   f"loaded bearing = {force_ratio:.3g} (wanted {lo:g}-{hi:g})",
+                   (figure_file("contact_force", speed_rpm, scheme),
+                    figure_file("peak_force", speed_rpm, scheme)))

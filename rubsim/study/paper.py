@@ -1,9 +1,12 @@
-"""The seed paper's study, end to end: linear analyses, six rub / no-rub runs, a report.
+"""The seed paper's study, end to end: linear analyses, rub / no-rub runs, a report.
 
 ``run_paper_study(out_dir)`` reproduces the simulations of the MODAROT rig at 700, 1090 and
-1500 rpm (dt = 1e-4 s, 10 s, average-acceleration Newmark, mu = 0.3), compares what the paper
-publishes with rubsim's numbers and checks each qualitative finding. The six runs go to
-worker processes (two on a 2-core machine).
+1500 rpm (dt = 1e-4 s, 10 s, average-acceleration Newmark, mu = 0.3) with rubsim's implicit
+contact and, beside it, the paper's explicit one; compares what the paper publishes with
+rubsim's numbers (paper / rubsim / ratio) and checks each qualitative finding with the
+detectors of :mod:`rubsim.report.symptoms`. The numba kernels are compiled (or loaded from
+the cache) once in the parent; each (speed, scheme) pair then runs, is judged and draws its
+figures in a worker process.
 """
 
 from __future__ import annotations
@@ -19,12 +22,23 @@ from pathlib import Path
 
 import numpy as np
 
+from rubsim.atomic import write_text_atomic
 from rubsim.study import findings as fnd
 from rubsim.study import reference as ref
 
 RPM = 2.0 * math.pi / 60.0
 #: Modes computed to find the first three torsional ones among the lateral and housing modes.
 TORSION_SEARCH_MODES = 60
+#: The report's Campbell diagram tracks every mode up to this many times the top study speed.
+CAMPBELL_TOP_ORDER = 3.0
+#: Speeds of the Campbell diagram and the Bode plot, rpm (300 rpm to 1.33× the top speed).
+CAMPBELL_POINTS = 24
+#: Critical speeds listed: crossings of these order lines.
+CRITICAL_ORDERS = (1.0, 2.0, 3.0)
+#: Explicit penalty contact is stable while omega_c dt < 2 (central-difference limit).
+EXPLICIT_STABILITY_LIMIT = 2.0
+BEARINGS = ("bearing1", "bearing2")
+SCHEMES = ("implicit", "explicit")
 
 
 @dataclass(frozen=True)
@@ -41,11 +55,13 @@ class StudyOptions:
     dt : float
         Time step, s.
     settle : float
-        Seconds skipped by the statistics (the paper's 1090 rpm case settles after ~3 s).
+        Seconds skipped by every statistic, spectrum and orbit (the statistics window is
+        ``settle`` to the end of the run); the settling check alone reads the whole run.
     workers : int
-        Simulations run in parallel.
-    contact_scheme : {"implicit", "explicit"}
-        rubsim's implicit contact, or the paper's explicit one (force from the start of step).
+        Processes that run, judge and draw the (speed, scheme) pairs in parallel.
+    contact_schemes : tuple of str
+        Contact schemes run, the first one leading the report: rubsim's ``"implicit"``
+        contact and the paper's ``"explicit"`` one (force from the start of the step).
     """
 
     rig: str = "modarot"
@@ -54,92 +70,263 @@ class StudyOptions:
     dt: float = ref.DT_S
     settle: float = 3.0
     workers: int = 2
-    contact_scheme: str = "implicit"
+    contact_schemes: tuple[str, ...] = SCHEMES
 
     def __post_init__(self) -> None:
-        if self.duration <= self.settle:
-            raise ValueError(f"duration {self.duration} s must exceed settle {self.settle} s")
+        if not 0 <= self.settle < self.duration:
+            raise ValueError(f"settle {self.settle} s must be >= 0 and below the duration "
+                             f"{self.duration} s")
         if self.workers < 1:
             raise ValueError("workers must be >= 1")
-        if self.contact_scheme not in ("implicit", "explicit"):
-            raise ValueError("contact_scheme must be 'implicit' or 'explicit'")
+        bad = [s for s in self.contact_schemes if s not in SCHEMES]
+        if bad or not self.contact_schemes or len(set(self.contact_schemes)) != len(
+                self.contact_schemes):
+            raise ValueError("contact_schemes must be distinct values of 'implicit', "
+                             "'explicit'")
+
+    @property
+    def contact_scheme(self) -> str:
+        """The leading scheme."""
+        return self.contact_schemes[0]
 
 
 @dataclass
 class StudyResult:
-    """What the study found (plain data, written as ``study.json``)."""
+    """What the study found (plain data, written as ``study.json``).
+
+    ``comparison`` and ``findings`` are those of the leading scheme; ``schemes`` holds both
+    for every scheme run.
+    """
 
     options: dict
     linear: dict
     comparison: list[dict] = field(default_factory=list)
     findings: list[dict] = field(default_factory=list)
+    schemes: dict = field(default_factory=dict)
     runs: dict = field(default_factory=dict)
     report: str = ""
     wall_s: float = 0.0
+    timings_s: dict = field(default_factory=dict)
 
 
-def _simulate_one(job: tuple) -> tuple[float, bool, str, dict]:
-    """Worker: one simulation, saved to ``path``; returns its summary."""
-    rig_name, speed, rub, duration, dt, settle, scheme, path = job
+def _simulate(rig_name, speed, rub, opts: StudyOptions, scheme: str, path: str):
+    """One simulation, saved to ``path``; returns the result and its warnings."""
     from rubsim.config.loader import load_rig
     from rubsim.simulation.options import RunOptions
     from rubsim.simulation.run import simulate
 
-    opts = RunOptions(duration=duration, speed_rpm=speed, dt=dt, rub=rub, settle=settle,
-                      contact_scheme=scheme)
+    run_opts = RunOptions(duration=opts.duration, speed_rpm=speed, dt=opts.dt, rub=rub,
+                          settle=opts.settle, contact_scheme=scheme)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(load_rig(rig_name), opts)
+        result = simulate(load_rig(rig_name), run_opts)
     result.save(path)
-    summary = result.summary(settle)
+    summary = result.summary(opts.settle)
     summary["warnings"] = sorted({str(w.message) for w in caught})
-    return speed, rub, path, summary
+    return result, summary
 
 
-def _run_simulations(opts: StudyOptions, run_dir: Path, progress) -> dict:
-    jobs = [
-        (opts.rig, s, rub, opts.duration, opts.dt, opts.settle, opts.contact_scheme,
-         str(run_dir / f"{'rub' if rub else 'norub'}_{s:g}rpm.nc"))
-        for s in opts.speeds_rpm for rub in (True, False)
+def ratio_entry(paper: float | None, rubsim: float | None) -> dict:
+    """``{paper, rubsim, ratio, within_2x, within_1_5x}`` of one compared quantity."""
+    ok = paper not in (None, 0) and rubsim is not None and math.isfinite(rubsim)
+    ratio = rubsim / paper if ok else None
+    inside = lambda f: None if ratio is None else bool(1.0 / f <= ratio <= f)
+    return {"paper": paper, "rubsim": rubsim, "ratio": ratio,
+            "within_2x": inside(fnd.MISFIT_FACTOR), "within_1_5x": inside(fnd.AIM_FACTOR)}
+
+
+def _comparison(speed, scheme, rub, base, table, opts, linear) -> dict:
+    contact_station = str(rub.dataset.attrs.get("contact_station") or "seal")
+    stats = fnd.contact_stats(rub, opts.settle)
+    peak = float(rub.after(opts.settle)["normal_force"].max())
+    load = max(linear["bearing_loads_n"]) if linear["bearing_loads_n"] else math.nan
+    settling = fnd.settling(rub)
+    torsion = table.get(f"torsion_rms_{contact_station}")
+    return {
+        "speed_rpm": speed,
+        "scheme": scheme,
+        "housing_rms_um": ratio_entry(ref.HOUSING_RMS_UM.get(speed),
+                                      table["housing_disp_rms_x_housing"].value),
+        "torsional_rms_urad": ratio_entry(ref.TORSIONAL_RMS_URAD.get(speed),
+                                          None if torsion is None else torsion.value),
+        "force_ratio": peak / load if load > 0 else None,
+        "force_ratio_paper": ref.FORCE_TO_LOAD,
+        "peak_normal_force_n": peak,
+        "static_bearing_load_n": load,
+        "contact_events_per_rev": stats.events_per_rev,
+        "contacts_per_arc": stats.contacts_per_arc,
+        "settling_time_s": settling.time_s,
+        "settling": settling.describe(),
+        "orbit_ratio": {st: fnd.orbit_ratio(rub, base, st, opts.settle) for st in BEARINGS},
+        "statistics_window_s": [opts.settle, opts.duration],
+    }
+
+
+def _check_all(speed, scheme, rub, base, table, row, opts, linear) -> list[fnd.Finding]:
+    near_critical = abs(speed - ref.CRITICAL_RPM) < 0.05 * ref.CRITICAL_RPM
+    idx = fnd.symptom_index(table)
+    # Off the critical the paper finds smaller / larger, distorted orbits with 2X, 3X; near it
+    # the orbits are "enlarged ... but smooth": the resonance filters the harmonics.
+    out = [] if near_critical else [
+        fnd.check_orbit_change(idx, speed, ref.CRITICAL_RPM, BEARINGS, scheme),
+        fnd.check_new_harmonics(idx, speed, "bearing2", scheme),
     ]
-    out = {}
-    if opts.workers == 1:
-        results = map(_simulate_one, jobs)
-        for k, r in enumerate(results, 1):
-            out[(r[0], r[1])] = r
-            progress(k / len(jobs))
-        return out
-    ctx = multiprocessing.get_context("fork")
-    with ProcessPoolExecutor(max_workers=opts.workers, mp_context=ctx) as pool:
-        for k, r in enumerate(pool.map(_simulate_one, jobs), 1):
-            out[(r[0], r[1])] = r
-            progress(k / len(jobs))
+    station = str(rub.dataset.attrs.get("contact_station") or "seal")
+    out += [
+        fnd.check_high_frequency(idx, speed, "bearing2", scheme),
+        fnd.check_torsional_modes(idx, speed, station, linear["torsional_hz"],
+                                  linear["torsional_apparent_hz"], scheme),
+        fnd.check_housing_modes(rub, idx, speed, opts.settle, linear["housing_x_apparent_hz"],
+                                scheme),
+    ]
+    if speed < ref.CRITICAL_RPM * 0.9:
+        out.append(fnd.check_intermittent(rub, speed, opts.settle, scheme))
+        out.append(fnd.check_force_ratio(row["force_ratio"] or math.nan,
+                                         row["peak_normal_force_n"],
+                                         row["static_bearing_load_n"], speed, scheme))
+    if near_critical:
+        out.append(fnd.check_continuous(rub, speed, opts.settle, scheme))
+        out.append(fnd.check_settling(rub, speed, scheme))
     return out
 
 
-def linear_analyses(rig, speeds_rpm) -> dict:
-    """Torsional and housing natural frequencies, the Bode peaks at the seal, criticals."""
-    from rubsim.analysis.campbell import campbell
+def _study_pair(job: tuple) -> dict:
+    """Worker: the rub and no-rub runs of one (speed, scheme), judged, with their figures."""
+    from rubsim.report.symptoms import symptom_table
+    from rubsim.study.paper_report import draw_speed_figures
+
+    opts, speed, scheme, linear, out_dir = job
+    run_dir = Path(out_dir) / "runs"
+    tag = fnd.figure_file("x", speed, scheme)[2:-4]
+    t0 = wallclock.perf_counter()
+    rub, s_rub = _simulate(opts.rig, speed, True, opts, scheme, str(run_dir / f"rub_{tag}.nc"))
+    base, s_base = _simulate(opts.rig, speed, False, opts, scheme,
+                             str(run_dir / f"norub_{tag}.nc"))
+    t1 = wallclock.perf_counter()
+    table = symptom_table(rub, base, opts.settle, torsional_hz=linear["torsional_apparent_hz"])
+    row = _comparison(speed, scheme, rub, base, {s.key: s for s in table}, opts, linear)
+    found = [asdict(f) for f in _check_all(speed, scheme, rub, base, table, row, opts, linear)]
+    t2 = wallclock.perf_counter()
+    figures = draw_speed_figures(Path(out_dir), speed, scheme, rub, base, linear, opts)
+    t3 = wallclock.perf_counter()
+    return {"speed": speed, "scheme": scheme, "row": row, "findings": found,
+            "summaries": {"rub": s_rub, "no_rub": s_base}, "figures": figures,
+            "timings_s": {"simulate": t1 - t0, "judge": t2 - t1, "figures": t3 - t2}}
+
+
+def warm_kernels(rig, opts: StudyOptions) -> float:
+    """Compile (or load from the cache) the integrator's numba kernels in this process, so
+    that forked workers start with them instead of each compiling them again; returns s."""
+    from rubsim.simulation.options import RunOptions
+    from rubsim.simulation.run import simulate
+
+    t0 = wallclock.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        simulate(rig, RunOptions(duration=20 * opts.dt, speed_rpm=opts.speeds_rpm[0],
+                                 dt=opts.dt, rub=rig.contact is not None, settle=0.0))
+    return wallclock.perf_counter() - t0
+
+
+def _run_pairs(opts: StudyOptions, linear: dict, out_dir: Path, progress, while_waiting):
+    jobs = [(opts, s, scheme, linear, str(out_dir))
+            for scheme in opts.contact_schemes for s in opts.speeds_rpm]
+    done: list[dict] = []
+    if opts.workers == 1:
+        extra = while_waiting()
+        for k, job in enumerate(jobs, 1):
+            done.append(_study_pair(job))
+            progress(k / len(jobs))
+        return done, extra
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=min(opts.workers, len(jobs)), mp_context=ctx) as pool:
+        futures = [pool.submit(_study_pair, job) for job in jobs]
+        extra = while_waiting()
+        for k, fut in enumerate(futures, 1):
+            done.append(fut.result())
+            progress(k / len(jobs))
+    return done, extra
+
+
+def _campbell_modes(rig, speeds_rpm, f_top: float) -> int:
+    """Modes needed so that every mode below ``f_top`` (Hz) is tracked at both speed ends."""
     from rubsim.analysis.modal import modal
+
+    need = 0
+    for rpm in (min(speeds_rpm), max(speeds_rpm)):
+        n = 12
+        while True:
+            f = np.sort(modal(rig, rpm * RPM, n_modes=n).frequency_hz)
+            if f.size < n or f[-1] > f_top:
+                break
+            n *= 2
+        need = max(need, int(np.count_nonzero(f <= f_top)))
+    return need + 2  # two above, so a mode rising into the range is tracked
+
+
+def campbell_analysis(rig, speeds_rpm) -> dict:
+    """Bode at the seal and a Campbell diagram with every mode up to 3X of the top speed."""
+    from rubsim.analysis.campbell import campbell
     from rubsim.analysis.unbalance import unbalance_response
+
+    top = max(speeds_rpm)
+    bode_rpm = np.linspace(300.0, max(2000.0, 1.33 * top), 171)
+    response = unbalance_response(rig, bode_rpm * RPM)
+    f_top = CAMPBELL_TOP_ORDER * top / 60.0
+    camp_rpm = np.linspace(300.0, max(2000.0, 1.33 * top), CAMPBELL_POINTS)
+    n_modes = _campbell_modes(rig, camp_rpm, f_top)
+    camp = campbell(rig, camp_rpm * RPM, n_modes=n_modes)
+    kinds = sorted({k for k in camp.kind.ravel() if k})
+    crit = [c for c in camp.critical_speeds(CRITICAL_ORDERS, kinds=kinds)
+            if c["frequency_hz"] <= f_top]
+    return {
+        "bode_peaks_rpm": response.peak_speeds("seal"),
+        "campbell_modes": n_modes,
+        "campbell_top_hz": f_top,
+        "critical_speeds_rpm": crit,
+        "_response": response,
+        "_campbell": camp,
+    }
+
+
+def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
+    """Torsional and housing natural frequencies (and where Newmark shows them), bearing
+    loads, and the explicit-contact stability of the seal stiffness."""
+    from rubsim.analysis.modal import modal
+    from rubsim.analysis.static import support_reactions
+    from rubsim.assembly import assemble
+    from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
+    from rubsim.simulation.run import contact_spec
 
     m = modal(rig, speeds_rpm[0] * RPM, n_modes=TORSION_SEARCH_MODES)
     f = m.frequency_hz
     tors = [float(v) for v, k in zip(f, m.kind) if k == "torsional"][:3]
     housing = [float(v) for v, k in zip(f, m.kind) if k == "housing"]
-    bode_rpm = np.linspace(300.0, 2000.0, 171)
-    response = unbalance_response(rig, bode_rpm * RPM)
-    peaks = response.peak_speeds("seal")
-    camp = campbell(rig, np.linspace(300.0, 2000.0, 18) * RPM, n_modes=8)
-    crit = [c for c in camp.critical_speeds() if c["kind"] == "lateral"]
-    return {
+    hx = _housing_x_frequency(rig) if rig.housing is not None else math.nan
+    out = {
         "torsional_hz": tors,
+        "torsional_apparent_hz": [newmark_apparent_frequency(v, dt) for v in tors],
         "housing_hz": sorted(housing),
-        "bode_peaks_rpm": peaks,
-        "critical_speeds_rpm": crit,
-        "_response": response,
-        "_campbell": camp,
+        "housing_x_hz": hx,
+        "housing_x_apparent_hz": newmark_apparent_frequency(hx, dt) if hx == hx else hx,
+        "bearing_loads_n": [float(abs(v)) for v in support_reactions(rig)],
     }
+    if rig.contact is not None:
+        system = assemble(rig, speeds_rpm[0] * RPM)
+        adv = time_step_advice(system.M, system.K, contact_spec(rig), dt, warn=False)
+        omega_c = 2 * math.pi * adv.contact_frequency
+        out["explicit_stability"] = {
+            "contact_stiffness_n_per_m": rig.contact.stiffness,
+            "modal_mass_at_seal_kg": adv.effective_mass,
+            "omega_c_rad_s": omega_c,
+            "omega_c_dt": omega_c * dt,
+            "limit": EXPLICIT_STABILITY_LIMIT,
+            "dt_max_s": EXPLICIT_STABILITY_LIMIT / omega_c,
+            "stable": bool(omega_c * dt < EXPLICIT_STABILITY_LIMIT),
+            "coupled_frequency_hz": adv.coupled_frequency,
+            "steps_per_contact_period": adv.steps_per_period,
+        }
+    return out
 
 
 def _housing_x_frequency(rig) -> float:
@@ -147,46 +334,6 @@ def _housing_x_frequency(rig) -> float:
     wn = math.sqrt(h.stiffness_diag[0] / h.mass_diag[0])
     zeta = h.damping_diag[0] / (2 * h.mass_diag[0] * wn)
     return wn * math.sqrt(1 - zeta**2) / (2 * math.pi)
-
-
-def _comparison(speed, rub, base, settle, bearing_stations) -> dict:
-    s_rub = rub.summary(settle)
-    stats = fnd.contact_stats(rub, settle)
-    row = {
-        "speed_rpm": speed,
-        "housing_rms_um": {"paper": ref.HOUSING_RMS_UM.get(speed),
-                           "rubsim": s_rub["housing_rms_um"]["x"]},
-        "torsional_rms_urad": {"paper": ref.TORSIONAL_RMS_URAD.get(speed),
-                               "rubsim": s_rub["torsional_rms_urad"]},
-        "contact_events_per_rev": stats.events_per_rev,
-        "contacts_per_arc": stats.contacts_per_arc,
-        "max_normal_force_n": s_rub["max_normal_force_n"],
-        "orbit_ratio": {st: fnd.orbit_ratio(rub, base, st, settle) for st in bearing_stations},
-    }
-    return row
-
-
-def _check_all(speed, rub, base, opts, linear, rig) -> list[fnd.Finding]:
-    bearings = ["bearing1", "bearing2"]
-    near_critical = abs(speed - ref.CRITICAL_RPM) < 0.05 * ref.CRITICAL_RPM
-    # Off the critical the paper finds smaller / larger, distorted orbits with 2X, 3X; near it
-    # the orbits are "enlarged ... but smooth": the resonance filters the harmonics.
-    out = [] if near_critical else [
-        fnd.check_orbit_change(rub, base, speed, ref.CRITICAL_RPM, opts.settle, bearings),
-        fnd.check_new_harmonics(rub, base, speed, opts.settle),
-    ]
-    out += [
-        fnd.check_high_frequency(rub, base, speed, opts.settle),
-        fnd.check_torsional_modes(rub, speed, opts.settle, "seal", linear["torsional_hz"],
-                                  opts.dt),
-        fnd.check_housing_modes(rub, speed, opts.settle, _housing_x_frequency(rig)),
-    ]
-    if speed < ref.CRITICAL_RPM * 0.9:
-        out.append(fnd.check_intermittent(rub, speed, opts.settle))
-    if near_critical:
-        out.append(fnd.check_continuous(rub, speed, opts.settle))
-        out.append(fnd.check_settling(rub, speed))
-    return out
 
 
 def run_paper_study(out_dir: str | Path, options: StudyOptions | None = None,
@@ -206,37 +353,48 @@ def run_paper_study(out_dir: str | Path, options: StudyOptions | None = None,
     StudyResult
     """
     from rubsim.config.loader import load_rig
-    from rubsim.simulation.results import SimulationResult
-    from rubsim.study.paper_report import write_study_report
+    from rubsim.study.paper_report import draw_linear_figures, write_study_report
 
     opts = options or StudyOptions()
     progress = progress or (lambda stage, frac: None)
     t0 = wallclock.perf_counter()
     out_dir = Path(out_dir)
-    run_dir = out_dir / "runs"
-    run_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "runs").mkdir(parents=True, exist_ok=True)
     rig = load_rig(opts.rig)
     progress("linear analyses", 0.0)
-    linear = linear_analyses(rig, opts.speeds_rpm)
+    linear = linear_analyses(rig, opts.speeds_rpm, opts.dt)
+    t_lin = wallclock.perf_counter()
+    warm = warm_kernels(rig, opts)
     progress("simulations", 0.0)
-    sims = _run_simulations(opts, run_dir, lambda f: progress("simulations", f))
-    study = StudyResult(options=asdict(opts),
-                        linear={k: v for k, v in linear.items() if not k.startswith("_")})
-    pairs = {}
-    for speed in opts.speeds_rpm:
-        rub = SimulationResult.load(sims[(speed, True)][2])
-        base = SimulationResult.load(sims[(speed, False)][2])
-        pairs[speed] = (rub, base)
-        study.comparison.append(_comparison(speed, rub, base, opts.settle,
-                                            ["bearing1", "bearing2"]))
-        study.findings += [asdict(f) for f in _check_all(speed, rub, base, opts, linear, rig)]
-        study.runs[f"{speed:g}"] = {"rub": sims[(speed, True)][3],
-                                   "no_rub": sims[(speed, False)][3]}
+
+    def campbell_and_figures():
+        lin = campbell_analysis(rig, opts.speeds_rpm)
+        return lin, draw_linear_figures(out_dir, lin)
+
+    pairs, (camp, linear_figs) = _run_pairs(opts, linear, out_dir,
+                                            lambda f: progress("simulations", f),
+                                            campbell_and_figures)
+    linear.update({k: v for k, v in camp.items() if not k.startswith("_")})
+    t_sim = wallclock.perf_counter()
+    study = StudyResult(options=asdict(opts), linear=dict(linear))
+    for pair in pairs:
+        scheme = study.schemes.setdefault(pair["scheme"], {"comparison": [], "findings": []})
+        row = dict(pair["row"], findings=pair["findings"])
+        scheme["comparison"].append(row)
+        scheme["findings"] += [dict(f, scheme=pair["scheme"]) for f in pair["findings"]]
+        study.runs[f"{pair['speed']:g}_{pair['scheme']}"] = pair["summaries"]
+    lead = study.schemes[opts.contact_scheme]
+    study.comparison, study.findings = lead["comparison"], lead["findings"]
     progress("report", 0.0)
+    study.timings_s = {"linear": t_lin - t0, "warm_kernels": warm,
+                       "pairs_wall": t_sim - t_lin - warm,
+                       "pairs_cpu": {f"{p['speed']:g}_{p['scheme']}": p["timings_s"]
+                                     for p in pairs}}
     study.wall_s = wallclock.perf_counter() - t0
-    study.report = str(write_study_report(out_dir, study, pairs, linear, rig, opts))
+    figures = {(p["speed"], p["scheme"]): p["figures"] for p in pairs}
+    study.report = str(write_study_report(out_dir, study, figures, linear_figs, rig, opts))
     study.wall_s = wallclock.perf_counter() - t0
-    (out_dir / "study.json").write_text(json.dumps(_jsonable(asdict(study)), indent=1))
+    write_text_atomic(out_dir / "study.json", json.dumps(_jsonable(asdict(study)), indent=1))
     return study
 
 
