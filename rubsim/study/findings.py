@@ -294,6 +294,7 @@ def check_torsional_modes(table: SymptomTable, speed_rpm, station, torsional_hz,
         ev.append(f"mode {k} {f:.1f} Hz (seen at {fa:.1f} Hz): "
                   + ("not measured" if s is None else s.detail))
     rms = table.get(f"torsion_rms_{station}")
+    held &= bool(rms is not None and rms.present)  # as `rubsim report` judges the torsion
     if rms is not None:
         ev.append(f"torsional RMS {rms.value:.3g} µrad ({rms.detail})")
     return Finding(speed_rpm, "first three torsional modes excited", bool(held), "; ".join(ev),
@@ -307,10 +308,10 @@ def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_h
     ex = sym.mode_excitation(sym.housing_spectrum(rub, "x", settle), housing_x_hz,
                              rec.mean_speed_hz(rub, settle))
     disp = table["housing_disp_rms_x_housing"]
-    held = ex.excited and disp.value > sym.SENSOR_FLOOR["µm RMS"]
+    held = ex.excited and disp.present  # the housing RMS symptom of `rubsim report`
     return Finding(speed_rpm, "housing responds at its natural frequency", bool(held),
                    f"horizontal housing mode at {ex.describe()}; housing RMS {disp.value:.3g} µm "
-                   f"(floor {sym.SENSOR_FLOOR['µm RMS']:g} µm)",
+                   f"({disp.detail})",
                    (figure_file("housing", speed_rpm, scheme),))
 
 

@@ -57,6 +57,8 @@ def draw_speed_figures(out: Path, speed: float, scheme: str, rub, base, linear: 
     items: Figures = []
 
     def save(stem, fig, caption):
+        for ax in fig.axes:  # minor tick labels of the log axes cost half the drawing time
+            ax.minorticks_off()
         save_figure(fig, out / name(stem))
         items.append((name(stem), caption))
 

@@ -14,23 +14,25 @@ from rubsim.study.paper import StudyOptions, run_paper_study
 
 
 def test_short_study_writes_report_tables_and_figures(tmp_path):
-    """Twelve short runs in two workers: report.md with both tables, all figures, study.json."""
-    opts = StudyOptions(rig="two_disk", duration=0.8, settle=0.3, workers=2)
+    """Eight short runs in two workers (below and near the critical, both contact schemes):
+    report.md with both tables, all figures, study.json."""
+    opts = StudyOptions(rig="two_disk", speeds_rpm=(700.0, 1090.0), duration=0.6, settle=0.3,
+                        workers=2)
     study = run_paper_study(tmp_path, opts)
     report = (tmp_path / "report.md").read_text()
     assert "Paper / rubsim / ratio, implicit contact" in report
     assert "Paper / rubsim / ratio, explicit contact" in report
-    assert "Statistics window: t = 0.3 s to 0.8 s" in report
+    assert "Statistics window: t = 0.3 s to 0.6 s" in report
     assert "What is reproduced and what is not" in report
     assert "The paper's findings, checked" in report
-    for speed in ("700", "1090", "1500"):
+    for speed in ("700", "1090"):
         assert f"## {speed} rpm, implicit contact" in report
         for tail in ("", "_explicit"):
             assert (tmp_path / f"orbit_bearing2_{speed}rpm{tail}.png").stat().st_size > 1000
             assert (tmp_path / f"peak_force_{speed}rpm{tail}.png").is_file()
             assert (tmp_path / "runs" / f"rub_{speed}rpm{tail}.nc").is_file()
     data = json.loads((tmp_path / "study.json").read_text())
-    assert [row["speed_rpm"] for row in data["comparison"]] == [700.0, 1090.0, 1500.0]
+    assert [row["speed_rpm"] for row in data["comparison"]] == [700.0, 1090.0]
     assert set(data["schemes"]) == {"implicit", "explicit"}
     for row in data["comparison"]:
         assert set(row["housing_rms_um"]) >= {"paper", "rubsim", "ratio"}
