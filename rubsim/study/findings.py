@@ -58,6 +58,8 @@ class Finding:
         The numbers behind the verdict.
     figures : tuple of str
         Figure files (in the report folder) the evidence can be checked on.
+    why_not : str
+        When not held, what failed, in a few words ("" when held).
     """
 
     speed_rpm: float | None
@@ -65,6 +67,7 @@ class Finding:
     held: bool
     evidence: str
     figures: tuple[str, ...] = ()
+    why_not: str = ""
 
 
 def figure_file(stem: str, speed_rpm: float, scheme: str = "implicit") -> str:
@@ -100,7 +103,7 @@ def check_orbit_change(table: SymptomTable, speed_rpm, critical_rpm, stations,
     (change beyond ``ORBIT_CHANGE_THRESHOLD``) in the expected direction.
     """
     below = speed_rpm < critical_rpm
-    held, ev = True, []
+    held, ev, bad = True, [], []
     for st in stations:
         for axis in ("x", "y"):
             s = table[f"orbit_pp_{axis}_{st}"]
@@ -108,29 +111,36 @@ def check_orbit_change(table: SymptomTable, speed_rpm, critical_rpm, stations,
             right_way = ratio < 1.0 if below else ratio > 1.0
             held &= bool(s.present and right_way)
             ev.append(f"{st} {axis} {ratio:.3f}×")
+            if not (s.present and right_way):
+                bad.append(f"{st} {axis} {ratio:.3f}×")
     claim = ("bearing orbits shrink with rub (below the critical)" if below
              else "bearing orbits grow with rub (above the critical)")
     evidence = (f"pk-pk rub / no rub: {', '.join(ev)} (a change counts beyond "
                 f"±{sym.ORBIT_CHANGE_THRESHOLD:.0%})")
     figs = tuple(figure_file(f"orbit_{st}", speed_rpm, scheme) for st in stations)
-    return Finding(speed_rpm, claim, held, evidence, figs)
+    why = "" if held else (f"not beyond ±{sym.ORBIT_CHANGE_THRESHOLD:.0%} the expected way: "
+                           + ", ".join(bad))
+    return Finding(speed_rpm, claim, held, evidence, figs, why)
 
 
 def check_new_harmonics(table: SymptomTable, speed_rpm, station="bearing2",
                         scheme: str = "implicit") -> Finding:
     """Rub adds 2X and 3X (both axes) that are absent without contact (symptom rule)."""
-    ev, held = [], True
+    ev, held, bad = [], True, []
     for axis in ("x", "y"):
         for k in ("2x", "3x"):
             s = table[f"ratio_{k}_{axis}_{station}"]
             held &= s.present
+            if not s.present:
+                bad.append(f"{k.upper()}/1X {axis} {s.value:.2f} %")
             base = "–" if s.baseline is None else f"{s.baseline:.4f}"
             ev.append(f"{k.upper()}/1X {axis}: {s.value:.2f} % (no rub {base} %)")
     rule = (f"present when ≥ {sym.LINE_MIN_PERCENT:g} % of 1X and > "
             f"{sym.LINE_GROWTH_FACTOR:g}× the no-rub ratio")
     figs = tuple(figure_file(f"spectrum_{station}_{a}", speed_rpm, scheme) for a in ("y", "x"))
+    why = "" if held else f"below the {sym.LINE_MIN_PERCENT:g} % line: " + ", ".join(bad)
     return Finding(speed_rpm, f"rub adds 2X and 3X at {station}", bool(held),
-                   "; ".join(ev) + f" ({rule})", figs)
+                   "; ".join(ev) + f" ({rule})", figs, why)
 
 
 def check_high_frequency(table: SymptomTable, speed_rpm, station="bearing2",
@@ -143,7 +153,7 @@ def check_high_frequency(table: SymptomTable, speed_rpm, station="bearing2",
     figs = tuple(figure_file(f"spectrum_{station}_{a}", speed_rpm, scheme) for a in ("y", "x"))
     return Finding(speed_rpm, f"rub adds content above {sym.HIGH_FREQUENCY_START_ORDER:g}X at "
                    f"{station}", bool(held), f"RMS above {sym.HIGH_FREQUENCY_START_ORDER:g}X, "
-                   + ev, figs)
+                   + ev, figs, "" if held else "no growth beyond the threshold")
 
 
 def contact_stats(result: SimulationResult, settle: float):
@@ -178,7 +188,9 @@ def check_intermittent(rub, speed_rpm, settle, scheme: str = "implicit") -> Find
                    f"), per-arc peak force {mean} N ± {100 * cv:.1f} % (wanted < "
                    f"{100 * PEAK_FORCE_CV:.0f} %)",
                    (figure_file("contact_force", speed_rpm, scheme),
-                    figure_file("peak_force", speed_rpm, scheme)))
+                    figure_file("peak_force", speed_rpm, scheme)),
+                   "" if held else f"{stats.contacts_per_arc:.2f} contacts per arc, peak force "
+                   f"varies ±{100 * cv:.0f} %")
 
 
 def check_continuous(rub, speed_rpm, settle, scheme: str = "implicit") -> Finding:
@@ -190,7 +202,9 @@ def check_continuous(rub, speed_rpm, settle, scheme: str = "implicit") -> Findin
                    f"{stats.events_per_rev:.2f} events per revolution (wanted {lo:g}-{hi:g}), "
                    f"{stats.contacts_per_arc:.2f} contacts per arc, in contact "
                    f"{100 * stats.contact_fraction:.1f} % of the time",
-                   (figure_file("contact_force", speed_rpm, scheme),))
+                   (figure_file("contact_force", speed_rpm, scheme),),
+                   "" if held else f"{stats.events_per_rev:.2f} events per revolution, "
+                   f"{stats.contacts_per_arc:.2f} per arc")
 
 
 # -- settling ---------------------------------------------------------------------------------
@@ -276,7 +290,9 @@ def check_settling(rub, speed_rpm, scheme: str = "implicit") -> Finding:
     held = s.time_s is not None and lo <= s.time_s <= hi
     return Finding(speed_rpm, "quasi-steady contact only after about 3 s", bool(held),
                    f"{s.describe()} (wanted settling between {lo:g} and {hi:g} s)",
-                   (figure_file("peak_force", speed_rpm, scheme),))
+                   (figure_file("peak_force", speed_rpm, scheme),),
+                   "" if held else (NOT_SETTLED if s.time_s is None else
+                                    f"settles at {s.time_s:.2f} s"))
 
 
 # -- resonances ------------------------------------------------------------------------------
@@ -285,20 +301,25 @@ def check_torsional_modes(table: SymptomTable, speed_rpm, station, torsional_hz,
     """The rub excites the first three torsional modes (the symptoms ``torsional_mode_k``,
     looked for at Newmark's apparent frequencies)."""
     ev, held = [], len(torsional_hz) >= 3
+    bad = [] if held else [f"only {len(torsional_hz)} torsional modes found"]
     if not held:
-        ev.append(f"only {len(torsional_hz)} torsional modes found")
+        ev.append(bad[0])
     for k, (f, fa) in enumerate(zip(torsional_hz[:3], apparent_hz[:3], strict=True), 1):
         s = table.get(f"torsional_mode_{k}_{station}")
         present = bool(s is not None and s.present)
         held &= present
+        if not present:
+            bad.append(f"mode {k} ({f:.0f} Hz) not above the floors")
         ev.append(f"mode {k} {f:.1f} Hz (seen at {fa:.1f} Hz): "
                   + ("not measured" if s is None else s.detail))
     rms = table.get(f"torsion_rms_{station}")
     held &= bool(rms is not None and rms.present)  # as `rubsim report` judges the torsion
+    if rms is not None and not rms.present:
+        bad.append(f"torsional RMS {rms.value:.3g} µrad: {rms.detail}")
     if rms is not None:
         ev.append(f"torsional RMS {rms.value:.3g} µrad ({rms.detail})")
     return Finding(speed_rpm, "first three torsional modes excited", bool(held), "; ".join(ev),
-                   (figure_file("torsion", speed_rpm, scheme),))
+                   (figure_file("torsion", speed_rpm, scheme),), "" if held else "; ".join(bad))
 
 
 def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_hz,
@@ -312,7 +333,9 @@ def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_h
     return Finding(speed_rpm, "housing responds at its natural frequency", bool(held),
                    f"horizontal housing mode at {ex.describe()}; housing RMS {disp.value:.3g} µm "
                    f"({disp.detail})",
-                   (figure_file("housing", speed_rpm, scheme),))
+                   (figure_file("housing", speed_rpm, scheme),),
+                   "" if held else ("no housing mode response above the floors" if not ex.excited
+                                    else f"housing RMS: {disp.detail}"))
 
 
 def check_force_ratio(force_ratio: float, peak_n: float, load_n: float, speed_rpm,
@@ -324,4 +347,5 @@ def check_force_ratio(force_ratio: float, peak_n: float, load_n: float, speed_rp
                    f"peak normal force {peak_n:.3g} N / static load {load_n:.4g} N of the more "
                    f"loaded bearing = {force_ratio:.3g} (wanted {lo:g}-{hi:g})",
                    (figure_file("contact_force", speed_rpm, scheme),
-                    figure_file("peak_force", speed_rpm, scheme)))
+                    figure_file("peak_force", speed_rpm, scheme)),
+                   "" if held else f"ratio {force_ratio:.3g}")

@@ -217,7 +217,8 @@ def _summary_section(study, schemes) -> list[str]:
                  f"{schemes[0]} contact): " + ("; ".join(
                      f"{f['claim']} at {f['speed_rpm']:g} rpm" for f in held) or "none") + ".")
     lines.append("- **Not reproduced**: " + ("; ".join(
-        f"{f['claim']} at {f['speed_rpm']:g} rpm" for f in missed) or "none") + ".")
+        f"{f['claim']} at {f['speed_rpm']:g} rpm ({f['why_not']})" for f in missed) or "none")
+        + ".")
     lines.append("- **Numbers off by more than ×2**: " + ("; ".join(misfits) or "none") + ".")
     lines.append("- **Why**: the rig is a reconstruction (the rotor mass, shaft geometry, "
                  "bearings, seal clearance and contact stiffness are not published), and the "

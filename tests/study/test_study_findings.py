@@ -70,7 +70,9 @@ def test_continuous_fails_for_three_contacts_per_arc(runs):
 
 def test_force_ratio_finding_can_fail():
     assert fnd.check_force_ratio(0.05, 10.0, 200.0, 700.0).held
-    assert not fnd.check_force_ratio(0.0026, 0.5, 190.0, 700.0).held
+    low = fnd.check_force_ratio(0.0026, 0.5, 190.0, 700.0)
+    assert not low.held and low.why_not == "ratio 0.0026"
+    assert fnd.check_force_ratio(0.05, 10.0, 200.0, 700.0).why_not == ""
     assert not fnd.check_force_ratio(math.nan, 0.0, 190.0, 700.0).held
 
 
@@ -216,6 +218,7 @@ def test_never_settles_gives_none(level):
     finding = fnd.check_settling(run, 1090.0)
     assert not finding.held and fnd.NOT_SETTLED in finding.evidence
     assert finding.figures == ("peak_force_1090rpm.png",)
+    assert finding.why_not == fnd.NOT_SETTLED
 
 
 def test_partial_last_revolution_is_dropped():
