@@ -43,7 +43,7 @@ def plot_peak_force(result: SimulationResult, settle: float | None = None) -> Fi
                    label=f"±{100 * fnd.STEADY_BAND:.0f} % of the last-second level")
     if s.time_s is not None:
         ax.axvline(s.time_s, color="k", ls="--", lw=1.0, label=f"settled at {s.time_s:.2f} s")
-    ax.set_title("settled at %.2f s" % s.time_s if s.time_s is not None else fnd.NOT_SETTLED,
+    ax.set_title(f"settled at {s.time_s:.2f} s" if s.time_s is not None else fnd.NOT_SETTLED,
                  fontsize=10)
     ax.set_xlabel("time, s (start of the revolution)")
     ax.set_ylabel("peak normal force, N")

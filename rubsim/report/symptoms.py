@@ -152,7 +152,15 @@ class ModeExcitation:
 
 
 def inter_harmonic(frequency_hz: np.ndarray, speed_hz: float) -> np.ndarray:
-    """Mask of bins farther than ``HARMONIC_GUARD_ORDERS`` from every harmonic n·1X (n ≥ 0)."""
+    """Mask of bins farther than ``HARMONIC_GUARD_ORDERS`` from every harmonic n·1X (n ≥ 0).
+
+    Parameters
+    ----------
+    frequency_hz : numpy.ndarray
+        Bin frequencies, Hz.
+    speed_hz : float
+        Running speed, Hz.
+    """
     orders = np.asarray(frequency_hz) / speed_hz
     return np.abs(orders - np.round(orders)) > HARMONIC_GUARD_ORDERS
 
@@ -163,7 +171,7 @@ def _harmonic_lines(spec: Spectrum, speed_hz: float, lo: float, hi: float):
     df = f[1] - f[0]
     out = []
     for n in range(max(1, int(np.ceil(lo / speed_hz))), int(np.floor(hi / speed_hz)) + 1):
-        i = int(round(n * speed_hz / df))
+        i = round(n * speed_hz / df)
         if i + 1 < f.size:
             out.append((n, float(a[max(i - 1, 0):i + 2].max())))
     return out
@@ -214,20 +222,46 @@ def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> Mod
 
 
 def whole_revolutions(theta: np.ndarray) -> np.ndarray:
-    """Mask of the samples covering a whole number of revolutions from the first one."""
+    """Mask of the samples covering a whole number of revolutions from the first one.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        Unwrapped shaft angle, rad.
+    """
     revs = np.floor((theta[-1] - theta[0]) / (2.0 * np.pi))
     return theta - theta[0] < revs * 2.0 * np.pi if revs >= 1 else np.ones(theta.size, bool)
 
 
 def torsion_spectrum(result: SimulationResult, station: str, settle: float | None) -> Spectrum:
-    """Hann spectrum of the linearly detrended torsion at ``station`` (whole revolutions), µrad."""
+    """Hann spectrum of the linearly detrended torsion at ``station`` (whole revolutions), µrad.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    settle : float or None
+        Seconds skipped at the start, s (see :func:`rubsim.plots.records.resolve_settle`).
+    """
     keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
     tz = detrend(rec.torsion_urad(result, station, settle)[keep], type="linear")
     return amplitude_spectrum(tz, result.sample_rate, "hann", unit="µrad")
 
 
 def housing_spectrum(result: SimulationResult, axis: str, settle: float | None) -> Spectrum:
-    """Hann spectrum of the housing displacement along ``axis`` (whole revolutions), µm."""
+    """Hann spectrum of the housing displacement along ``axis`` (whole revolutions), µm.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run (with a housing).
+    axis : {"x", "y"}
+        x horizontal, y vertical up.
+    settle : float or None
+        Seconds skipped at the start, s (see :func:`rubsim.plots.records.resolve_settle`).
+    """
     keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
     values = rec.housing_record(result, axis, settle)[0][keep]
     return amplitude_spectrum(values - values.mean(), result.sample_rate, "hann", unit="µm")

@@ -308,7 +308,7 @@ def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
         "torsional_apparent_hz": [newmark_apparent_frequency(v, dt) for v in tors],
         "housing_hz": sorted(housing),
         "housing_x_hz": hx,
-        "housing_x_apparent_hz": newmark_apparent_frequency(hx, dt) if hx == hx else hx,
+        "housing_x_apparent_hz": newmark_apparent_frequency(hx, dt) if math.isfinite(hx) else hx,
         "bearing_loads_n": [float(abs(v)) for v in support_reactions(rig)],
     }
     if rig.contact is not None:

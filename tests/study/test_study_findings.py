@@ -49,7 +49,7 @@ def test_intermittent_contact_three_per_arc(runs):
 
 def test_new_harmonics_found_and_absent_in_self_comparison(runs, table):
     """2X and 3X added by rub are found; a run compared with itself adds nothing."""
-    rub, base = runs
+    _, base = runs
     assert fnd.check_new_harmonics(table, 700.0, station="bearing2").held
     itself = fnd.symptom_index(sym.symptom_table(base, base, SETTLE))
     assert not fnd.check_new_harmonics(itself, 700.0, station="bearing2").held
@@ -123,7 +123,7 @@ def test_torsional_mode_one_excited_in_the_synthetic_rub(table, runs):
     assert table["torsional_mode_1_seal"].present, table["torsional_mode_1_seal"].detail
     f = fnd.check_torsional_modes(table, 700.0, "seal", [132.48], [132.48])
     assert not f.held  # only one of the three modes given: "first three" cannot hold
-    rub, base = runs
+    base = runs[1]
     flat = fnd.symptom_index(sym.symptom_table(base, None, SETTLE, torsional_hz=[132.48]))
     assert not flat["torsional_mode_1_seal"].present
 
@@ -190,7 +190,7 @@ def test_free_ringing_between_harmonics_is_found():
 # -- settling --------------------------------------------------------------------------------
 def _contact_record(level, duration: float, speed_hz: float = 18.0, fs: float = 1000.0):
     """One broad contact mid-revolution (θ = π) whose peak follows ``level(t)``."""
-    t = np.arange(int(round(duration * fs))) / fs
+    t = np.arange(round(duration * fs)) / fs
     angle = 2 * np.pi * speed_hz * t
     force = level(t) * np.maximum(0.0, -np.cos(angle))
     ds = xr.Dataset({"normal_force": ("time", force), "shaft_angle": ("time", angle)},
