@@ -308,14 +308,14 @@ def check_torsional_modes(table: SymptomTable, speed_rpm, station, torsional_hz,
         s = table.get(f"torsional_mode_{k}_{station}")
         present = bool(s is not None and s.present)
         held &= present
-        if not present:
-            bad.append(f"mode {k} ({f:.0f} Hz) not above the floors")
+        if not present and (s is None or "torsional RMS" not in s.detail):
+            bad.append(f"mode {k} ({f:.0f} Hz) not above the spectrum floors")
         ev.append(f"mode {k} {f:.1f} Hz (seen at {fa:.1f} Hz): "
                   + ("not measured" if s is None else s.detail))
     rms = table.get(f"torsion_rms_{station}")
     held &= bool(rms is not None and rms.present)  # as `rubsim report` judges the torsion
     if rms is not None and not rms.present:
-        bad.append(f"torsional RMS {rms.value:.3g} µrad: {rms.detail}")
+        bad.append(f"torsional RMS {rms.value:.3g} µrad: {rms.detail}; every mode needs it")
     if rms is not None:
         ev.append(f"torsional RMS {rms.value:.3g} µrad ({rms.detail})")
     return Finding(speed_rpm, "first three torsional modes excited", bool(held), "; ".join(ev),
