@@ -142,11 +142,18 @@ class ModeExcitation:
 
     def describe(self) -> str:
         """The two comparisons in words, with their thresholds."""
-        fmt = lambda v: f"{v:.3g}×" if math.isfinite(v) else "n/a"
+        inter = (
+            f"between harmonics {self.inter_ratio:.3g}× the inter-harmonic floor"
+            if math.isfinite(self.inter_ratio)
+            else "no inter-harmonic bins"
+        )
+        hump = (
+            f"harmonic {self.hump_order:g}X {self.hump_ratio:.3g}× the median harmonic"
+            if math.isfinite(self.hump_ratio)
+            else "no harmonic in the band"
+        )
         return (
-            f"{self.frequency_hz:.1f} Hz: between harmonics {fmt(self.inter_ratio)} the "
-            f"inter-harmonic floor (≥ ×{MODE_EXCITED_FACTOR:g} excites), harmonic "
-            f"{self.hump_order:g}X {fmt(self.hump_ratio)} the median harmonic "
+            f"{self.frequency_hz:.1f} Hz: {inter} (≥ ×{MODE_EXCITED_FACTOR:g} excites), {hump} "
             f"(≥ ×{HARMONIC_HUMP_FACTOR:g} excites)"
         )
 

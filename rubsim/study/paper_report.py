@@ -151,18 +151,23 @@ def _comparison_section(rows: list[dict], scheme: str, opts) -> list[str]:
              f"×{fnd.AIM_FACTOR:g} aim. Force ratio = peak normal force / static load of the "
              f"more loaded bearing (paper ≈ {ref.FORCE_TO_LOAD:g}).", "",
              "| speed, rpm | housing RMS paper / rubsim, µm | ratio | torsional RMS paper / "
-             "rubsim, µrad | ratio | force ratio (paper ≈ 0.05) | contacts per arc | events / "
-             "rev | settling (whole run) | orbit rub / no rub, brg 1 | brg 2 |",
+             "rubsim, µrad | ratio | force ratio (paper ≈ 0.05) | contacts per arc paper / "
+             "rubsim | events / rev | settling (whole run) paper / rubsim | orbit rub / no rub, "
+             "brg 1 | brg 2 |",
              "|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|"]
     for row in rows:
         h, t, o = row["housing_rms_um"], row["torsional_rms_urad"], row["orbit_ratio"]
         settle = (f"{row['settling_time_s']:.2f} s" if row["settling_time_s"] is not None
                   else fnd.NOT_SETTLED)
+        paper_settle = row.get("settling_time_paper_s")
+        settle = f"{f'≈ {paper_settle:g} s' if paper_settle else '–'} / {settle}"
+        arc = row.get("contacts_per_arc_paper")
+        arc = "–" if not arc else (f"{arc[0]:g}" if arc[0] == arc[1] else f"{arc[0]:g}-{arc[1]:g}")
         fr = ratio_force(row)
         lines.append(
             f"| {row['speed_rpm']:g} | {_fmt(h['paper'])} / {_fmt(h['rubsim'], 3)} | "
             f"{_ratio_cell(h)} | {_fmt(t['paper'])} / {_fmt(t['rubsim'], 3)} | {_ratio_cell(t)} "
-            f"| {fr} | {_fmt(row['contacts_per_arc'], 3)} | "
+            f"| {fr} | {arc} / {_fmt(row['contacts_per_arc'], 3)} | "
             f"{_fmt(row['contact_events_per_rev'], 3)} | {settle} | {o['bearing1']:.3f} | "
             f"{o['bearing2']:.3f} |")
     return lines + [""]

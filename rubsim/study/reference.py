@@ -19,6 +19,11 @@ HOUSING_HZ: tuple[float, ...] = (25.41, 43.01, 51.41, 70.73, 70.73, 74.22)
 HOUSING_RMS_UM: dict[float, float] = {700.0: 0.1415, 1090.0: 1.6087, 1500.0: 0.7083}
 #: RMS of the torsional vibration at the rubbing node with rub, µrad.
 TORSIONAL_RMS_URAD: dict[float, float] = {700.0: 1.7270, 1090.0: 1.7763, 1500.0: 2.4921}
+#: Contacts per rubbing arc the paper reports (700 rpm: "randomly between 2 and 4 times";
+#: 1090 rpm: continuous, one per revolution).
+CONTACTS_PER_ARC: dict[float, tuple[float, float]] = {700.0: (2.0, 4.0), 1090.0: (1.0, 1.0)}
+#: Time after which the paper's 1090 rpm run is quasi-steady ("only after about 3 seconds"), s.
+SETTLING_S: dict[float, float] = {1090.0: 3.0}
 #: Ratio of contact force to static bearing load quoted by the paper.
 FORCE_TO_LOAD = 0.05
 #: Time step and duration of the paper's runs, s.
