@@ -142,11 +142,12 @@ def _comparison(speed, scheme, rub, base, table, opts, linear) -> dict:
     load = max(linear["bearing_loads_n"]) if linear["bearing_loads_n"] else math.nan
     settling = fnd.settling(rub)
     torsion = table.get(f"torsion_rms_{contact_station}")
+    housing = table.get("housing_disp_rms_x_housing")
     return {
         "speed_rpm": speed,
         "scheme": scheme,
         "housing_rms_um": ratio_entry(ref.HOUSING_RMS_UM.get(speed),
-                                      table["housing_disp_rms_x_housing"].value),
+                                      housing.value if housing is not None else None),
         "torsional_rms_urad": ratio_entry(ref.TORSIONAL_RMS_URAD.get(speed),
                                           None if torsion is None else torsion.value),
         "force_ratio": peak / load if load > 0 else None,
@@ -178,9 +179,10 @@ def _check_all(speed, scheme, rub, base, table, row, opts, linear) -> list[fnd.F
         fnd.check_high_frequency(idx, speed, "bearing2", scheme),
         fnd.check_torsional_modes(idx, speed, station, linear["torsional_hz"],
                                   linear["torsional_apparent_hz"], scheme),
-        fnd.check_housing_modes(rub, idx, speed, opts.settle, linear["housing_x_apparent_hz"],
-                                scheme),
     ]
+    if "housing_disp_rms_x_housing" in idx:
+        out.append(fnd.check_housing_modes(rub, idx, speed, opts.settle,
+                                           linear["housing_x_apparent_hz"], scheme))
     if speed < ref.CRITICAL_RPM * 0.9:
         out.append(fnd.check_intermittent(rub, speed, opts.settle, scheme))
         out.append(fnd.check_force_ratio(row["force_ratio"] or math.nan,
