@@ -297,7 +297,7 @@ def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
     """Torsional and housing natural frequencies (and where Newmark shows them), bearing
     loads, and the explicit-contact stability of the seal stiffness."""
     from rubsim.analysis.modal import modal
-    from rubsim.analysis.static import support_reactions
+    from rubsim.analysis.static import seal_interference, support_reactions
     from rubsim.assembly import assemble
     from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
     from rubsim.simulation.run import contact_spec
@@ -316,6 +316,9 @@ def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
         "bearing_loads_n": [float(abs(v)) for v in support_reactions(rig)],
     }
     if rig.contact is not None:
+        out["seal_static"] = [
+            seal_interference(rig, float(rpm) * RPM).to_dict() for rpm in speeds_rpm
+        ]
         system = assemble(rig, speeds_rpm[0] * RPM)
         adv = time_step_advice(system.M, system.K, contact_spec(rig), dt, warn=False)
         omega_c = 2 * math.pi * adv.contact_frequency

@@ -108,6 +108,7 @@ def _linear_section(linear: dict) -> list[str]:
                      f"{h[0]:.0f} | – |")
     loads = ", ".join(f"{v:.4g}" for v in linear["bearing_loads_n"])
     lines += [f"| static bearing loads, N | – | {loads} | – |", ""]
+    lines += _seal_static_lines(linear.get("seal_static", []))
     crit = linear.get("critical_speeds_rpm", [])
     lines += [f"Critical speeds of the Campbell diagram ({linear.get('campbell_modes')} modes, "
               f"every mode up to {linear.get('campbell_top_hz', 0):.0f} Hz), crossings of the "
@@ -115,6 +116,21 @@ def _linear_section(linear: dict) -> list[str]:
               "| rpm | order | frequency, Hz | mode | kind | whirl |", "|---:|---:|---:|---:|---|---|"]
     lines += [f"| {c['rpm']:.0f} | {c['order']:g}X | {c['frequency_hz']:.2f} | {c['mode'] + 1} | "
               f"{c['kind']} | {c['whirl'] or '–'} |" for c in crit]
+    return lines + [""]
+
+
+def _seal_static_lines(rows: list[dict]) -> list[str]:
+    """The seal's static interference at each study speed (positive: touching at rest)."""
+    if not rows:
+        return []
+    first = rows[0]
+    lines = [f"Seal placement: static state `{first.get('static_state')}`, seal centre "
+             f"referred to `{first.get('reference')}`; interference = rotor static position "
+             "along the contact direction minus the seal centre's, minus the clearance "
+             "(positive: the seal touches at rest, see docs/seal.md).", "",
+             "| speed, rpm | interference, µm | static force, N |", "|---:|---:|---:|"]
+    lines += [f"| {r['speed_rpm']:g} | {r['interference_um']:+.3f} | {r['normal_force_N']:.3g} |"
+              for r in rows]
     return lines + [""]
 
 

@@ -45,4 +45,7 @@ def test_short_study_writes_report_tables_and_figures(tmp_path):
     assert data["comparison"][0]["housing_rms_um"]["paper"] == 0.1415
     assert data["options"]["settle"] == 0.3
     assert "explicit_stability" in data["linear"]
+    seal = data["linear"]["seal_static"]  # the seal's static interference at every speed
+    assert [round(r["speed_rpm"]) for r in seal] == [700, 1090]
+    assert "| speed, rpm | interference, µm | static force, N |" in report
     assert study.wall_s > 0
