@@ -1,7 +1,9 @@
 """The rub report: ``report.md`` (run, symptom table, figures), the PNGs and ``symptoms.json``.
 
-Every file is written atomically (a temporary file in the folder, then ``os.replace``), so a
-reader never sees half a report. The Markdown reads top to bottom: run parameters, findings,
+The folder is built beside the target and swapped in whole (:func:`rubsim.atomic.atomic_dir`),
+so a reader never sees half a report, nor an old ``report.md`` beside new figures. Every string
+that comes from the results file (rig name, station labels, option values) is escaped
+(:func:`rubsim.report.markdown.md_text`). The Markdown reads top to bottom: run parameters, findings,
 the symptom table per probe (value, baseline, present ✔/✘), then the figures the symptoms
 are read from, in the order of the seed paper's results (orbits, shaft spectra, contact force,
 housing and torsional spectra).
@@ -17,11 +19,12 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from rubsim.atomic import write_text_atomic
+from rubsim.atomic import atomic_dir, check_output_dir, write_text_atomic
 from rubsim.plots import records as rec
 from rubsim.plots import spectra, time_domain, transient
 from rubsim.plots.figures import save_figure
 from rubsim.report import symptoms as sym
+from rubsim.report.markdown import md_text
 from rubsim.simulation.results import SimulationResult
 
 #: Values below this (in any reported unit: µm, %, µrad, rpm, ...) print as "≈0": they are
@@ -281,7 +284,7 @@ def _run_table(run: dict, base: dict | None) -> list[str]:
     head = "| parameter | run |" + (" baseline |" if base else "")
     lines = [head, "|---|---|" + ("---|" if base else "")]
     for label, v, other in flat:
-        cells = [label, _cell(v)] + ([_cell(other)] if base else [])
+        cells = [md_text(label), _cell(v)] + ([_cell(other)] if base else [])
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
@@ -290,10 +293,10 @@ def _cell(v) -> str:
     if isinstance(v, float):
         return _number(v)
     if isinstance(v, list | tuple):
-        return ", ".join(str(x) for x in v)
+        return md_text(", ".join(str(x) for x in v))
     if isinstance(v, dict):
-        return json.dumps(v, ensure_ascii=False).replace("|", "\\|")
-    return "—" if v is None else str(v).replace("|", "\\|")
+        return md_text(json.dumps(v, ensure_ascii=False))
+    return "—" if v is None else md_text(v)
 
 
 def _symptom_tables(table: list[sym.Symptom]) -> list[str]:
@@ -302,7 +305,7 @@ def _symptom_tables(table: list[sym.Symptom]) -> list[str]:
     for probe in dict.fromkeys(s.probe for s in table):
         lines += [
             "",
-            f"### {probe}",
+            f"### {md_text(probe)}",
             "",
             "| symptom | value | baseline | unit | present | detail |",
             "|---|---:|---:|---|:---:|---|",
@@ -310,8 +313,8 @@ def _symptom_tables(table: list[sym.Symptom]) -> list[str]:
         for s in (s for s in table if s.probe == probe):
             mark = "✔" if s.present else "✘"
             lines.append(
-                f"| {sym.describe(s)} | {_number(s.value)} | {_number(s.baseline)} "
-                f"| {s.unit} | {mark} | {s.detail} |"
+                f"| {md_text(sym.describe(s))} | {_number(s.value)} | {_number(s.baseline)} "
+                f"| {md_text(s.unit)} | {mark} | {md_text(s.detail)} |"
             )
     return lines
 
@@ -324,8 +327,8 @@ def _findings(table: list[sym.Symptom], has_baseline: bool) -> list[str]:
     for s in present:
         head, _, axis = sym.describe(s).rpartition(", ")
         head, where = (head, f"{s.probe} {axis}") if head else (axis, s.probe)
-        groups.setdefault(f"{head}, {s.unit}", []).append(
-            f"{where} {_number(s.value)} (baseline {_number(s.baseline)})"
+        groups.setdefault(md_text(f"{head}, {s.unit}"), []).append(
+            f"{md_text(where)} {_number(s.value)} (baseline {_number(s.baseline)})"
         )
     lines = [f"{len(present)} of {len(table)} symptoms present {against}.", ""]
     return lines + [f"- **{kind}**: " + "; ".join(items) for kind, items in groups.items()]
@@ -334,12 +337,13 @@ def _findings(table: list[sym.Symptom], has_baseline: bool) -> list[str]:
 def _figure_section(figures: list[tuple[str, str, str, str | None]]) -> list[str]:
     lines: list[str] = []
     for section in dict.fromkeys(f[0] for f in figures):
-        lines += ["", f"### {section}", ""]
+        lines += ["", f"### {md_text(section)}", ""]
         for _, name, caption, error in (f for f in figures if f[0] == section):
+            caption = md_text(caption)
             lines += (
                 [f"![{caption}]({name})", "", f"*{caption}.*", ""]
                 if error is None
-                else [f"*{caption}: not drawn ({error}).*", ""]
+                else [f"*{caption}: not drawn ({md_text(error)}).*", ""]
             )
     return lines
 
@@ -361,7 +365,8 @@ def write_report(
     baseline : SimulationResult, optional
         The same machine without rub; drawn under every figure and used to judge symptoms.
     out_dir : str or Path
-        Folder for the report (created if missing).
+        Folder for the report: new, empty or a previous report, which is replaced as a whole
+        (the new folder is built beside it and swapped in).
     settle : float, optional
         Seconds skipped at the start of each run, s (default: a fifth of the record).
     natural_frequencies : mapping, optional
@@ -375,24 +380,25 @@ def write_report(
     Path
         The written ``report.md``.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    target = check_output_dir(out_dir, "report folder")
     table = sym.symptom_table(result, baseline, settle)
     data = report_json(result, baseline, settle, table=table)
     run = data["run"]
     title = title or f"Rub symptoms: {run['rig'] or 'run'} at {run['mean_speed_rpm']:.0f} rpm"
-    figures = _render(_figure_specs(result, baseline, settle, natural_frequencies or {}), out)
-    lines = [f"# {title}", "", "## Run", ""] + _run_table(run, data["baseline"])
-    lines += ["", "## Findings", ""] + _findings(table, baseline is not None)
-    lines += [
-        "",
-        "## Symptom table",
-        "",
-        "✔ present, ✘ absent; thresholds are the named constants of `rubsim.report.symptoms`.",
-    ] + _symptom_tables(table)
-    lines += ["", "## Figures"] + _figure_section(figures)
-    _write_text(
-        out / "symptoms.json",
-        json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
-    )
-    return _write_text(out / "report.md", "\n".join(lines) + "\n")
+    with atomic_dir(target) as out:
+        figures = _render(_figure_specs(result, baseline, settle, natural_frequencies or {}), out)
+        lines = [f"# {md_text(title)}", "", "## Run", ""] + _run_table(run, data["baseline"])
+        lines += ["", "## Findings", ""] + _findings(table, baseline is not None)
+        lines += [
+            "",
+            "## Symptom table",
+            "",
+            "✔ present, ✘ absent; thresholds are the named constants of `rubsim.report.symptoms`.",
+        ] + _symptom_tables(table)
+        lines += ["", "## Figures"] + _figure_section(figures)
+        _write_text(
+            out / "symptoms.json",
+            json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
+        )
+        _write_text(out / "report.md", "\n".join(lines) + "\n")
+    return Path(out_dir) / "report.md"
