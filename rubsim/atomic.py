@@ -260,8 +260,8 @@ def check_output_file(path: str | Path, option: str = "--out") -> Path:
     if given.name in ("", ".", "..") or text.endswith(("/", os.sep)):
         raise OutputPathError(f"{option} {text!r}: is a folder; give a file name (e.g. "
                               f"{os.path.join(text, 'run.nc')})")
+    _check_lengths(given, option, text)
     target = _written_path(given)
-    _check_lengths(target, option, text)
     try:
         st = os.stat(target)
     except FileNotFoundError:
@@ -282,11 +282,12 @@ def check_output_file(path: str | Path, option: str = "--out") -> Path:
     return target
 
 
-def check_output_dir(path: str | Path, option: str = "--out") -> Path:
-    """Check that a folder can be built at ``path`` (beside it, then swapped in).
+def check_output_dir(path: str | Path, option: str = "--out", replaced: bool = True) -> Path:
+    """Check that a folder can be written at ``path``, before any long computation.
 
-    An existing folder is accepted only if it is empty or a previous rubsim report (it holds
-    ``report.md``), since :func:`atomic_dir` replaces it as a whole.
+    With ``replaced`` (a report, built beside and swapped in by :func:`atomic_dir`) an existing
+    folder is accepted only if it is empty or a previous rubsim report (it holds
+    ``report.md``), since it is replaced as a whole; without, files are added to the folder.
 
     Returns
     -------
@@ -298,14 +299,15 @@ def check_output_dir(path: str | Path, option: str = "--out") -> Path:
     rubsim.errors.OutputPathError
     """
     text = _check_empty(path, option)
+    _check_lengths(Path(os.path.abspath(text)), option, text)
     target = _written_path(Path(text))
     absolute = Path(os.path.abspath(target))
-    if absolute == Path(os.getcwd()) or absolute.parent == absolute or target.name == "..":
+    if replaced and (absolute == Path(os.getcwd()) or absolute.parent == absolute
+                     or target.name == ".."):
         raise OutputPathError(
             f"{option} {text!r}: give a folder of its own (e.g. {option} rubsim-report); the "
             "report folder is replaced as a whole, so it cannot be the current folder or a root"
         )
-    _check_lengths(absolute, option, text)
     try:
         st = os.stat(target)
     except OSError as err:
@@ -316,13 +318,13 @@ def check_output_dir(path: str | Path, option: str = "--out") -> Path:
         if not stat.S_ISDIR(st.st_mode):
             _refuse_special(st, option, text, "folders")
             raise OutputPathError(f"{option} {text!r}: is a file; give a folder name")
-        entries = [e for e in os.listdir(target)]
+        entries = os.listdir(target) if replaced else []
         if entries and "report.md" not in entries:
             raise OutputPathError(
                 f"{option} {text!r}: the folder exists and is not a rubsim report (no "
                 "report.md); it would be replaced as a whole, so give a new folder"
             )
-    _check_folder_writable(absolute.parent, option, text)
+    _check_folder_writable(absolute.parent if replaced else absolute, option, text)
     return target
 
 
@@ -452,7 +454,7 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
 
 def save_with_fallback(
     save: Callable[[Path], object], path: str | Path
-) -> tuple[Path, OSError | None]:
+) -> tuple[Path, Exception | None]:
     """Save a finished result at ``path``, or — if that fails — somewhere it can be found.
 
     Parameters
@@ -466,19 +468,19 @@ def save_with_fallback(
     -------
     where : Path
         Where the result was written.
-    error : OSError or None
+    error : OSError, OutputPathError or None
         Why ``path`` itself failed (None if it did not).
 
     Raises
     ------
-    OSError
+    OSError or OutputPathError
         The first error, if no fallback place worked either.
     """
     path = Path(path)
     try:
         save(path)
         return path, None
-    except OSError as err:
+    except (OSError, OutputPathError) as err:  # the target changed since it was checked
         first = err
     stamp = time.strftime("%Y%m%d-%H%M%S")
     name = f"rubsim-unsaved-{path.stem[:80] or 'run'}-{stamp}-{os.getpid()}{path.suffix}"
@@ -489,6 +491,6 @@ def save_with_fallback(
         try:
             save(candidate)
             return candidate, first
-        except OSError:
+        except (OSError, OutputPathError):
             continue
     raise first

@@ -1,7 +1,10 @@
 """The ``rubsim`` command line: speeds in rpm, vibration in µm and µrad, frequencies in Hz.
 
-Every command prints a one-line ``error: ...`` and exits with code 2 on bad input (set
-``RUBSIM_DEBUG=1`` for the traceback); a diverging simulation exits with code 3.
+Every command prints a one-line ``error: ...`` and exits with code 2 on bad input — an option,
+a rig file, a results file, an output path (checked before any computation) or a file the
+system refused; a diverging simulation exits with code 3; a finished run whose results could
+not be written where asked is written elsewhere and exits with code 4; a bug is one
+``error: internal error`` line and code 1 (set ``RUBSIM_DEBUG=1`` for the traceback).
 """
 
 from __future__ import annotations
@@ -20,7 +23,23 @@ from typing import Annotated
 
 import typer
 
-from rubsim.cli_common import RPM, UsageError, clean_errors, parse_speeds, print_json
+from rubsim.cli_common import (
+    EXIT_DIVERGED,
+    EXIT_NOT_SAVED,
+    NUMBER,
+    RPM,
+    WHOLE_NUMBER,
+    OneLineErrorGroup,
+    UsageError,
+    check_bearing_speeds,
+    check_speed,
+    clean_errors,
+    default_modal_speed,
+    os_error_line,
+    parse_speeds,
+    path_value,
+    print_json,
+)
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
@@ -30,6 +49,7 @@ def _one_line_warning(message, category, filename, lineno, line=None) -> str:
 warnings.formatwarning = _one_line_warning
 
 app = typer.Typer(
+    cls=OneLineErrorGroup,
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_show_locals=False,
@@ -38,7 +58,7 @@ app = typer.Typer(
 
 RigArg = Annotated[str, typer.Argument(help="Built-in rig name (see `rubsim rigs`) or a TOML path.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")]
-PlotOpt = Annotated[Path | None, typer.Option("--plot", help="Write the figure (PNG, PDF, SVG).")]
+PlotOpt = Annotated[Path | None, typer.Option("--plot", parser=path_value, help="Write the figure (PNG, PDF, SVG).")]
 
 
 def _console():
@@ -47,9 +67,34 @@ def _console():
     return Console(stderr=False)
 
 
+#: Figure formats ``--plot`` writes (by the file's suffix).
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def _check_figure_path(path: Path | None, option: str = "--plot") -> Path | None:
+    """Refuse an unusable figure destination before computing (see rubsim.atomic)."""
+    if path is None:
+        return None
+    from rubsim.atomic import check_output_file
+
+    target = check_output_file(path, option)
+    if target.suffix.lower().lstrip(".") not in FIGURE_FORMATS:
+        raise UsageError(f"{option} {str(path)!r}: name the file .png, .pdf or .svg")
+    return path
+
+
 def _save_figure(fig, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    """Write a figure completely or not at all (format from the suffix)."""
+    from rubsim.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=path.suffix.lower().lstrip("."), dpi=120, bbox_inches="tight")
+
+
+def _check_modes(modes: int, rig) -> None:
+    """``--modes``: at least 1, at most the rig's number of DOF."""
+    if not 1 <= modes <= rig.dofs.size:
+        raise UsageError(f"--modes {modes}: give 1 to {rig.dofs.size} (the rig's DOF count)")
 
 
 @app.command()
@@ -70,11 +115,17 @@ def rigs() -> None:
 @clean_errors
 def modal(
     rig: RigArg,
-    speed: Annotated[float, typer.Option("--speed", help="Spin speed, rpm.")] = 0.0,
-    modes: Annotated[int, typer.Option("--modes", help="Number of modes.")] = 12,
+    speed: Annotated[
+        float | None,
+        typer.Option("--speed", parser=NUMBER, help="Spin speed, rpm (default 0; 1000 with oil-film "
+                     "bearings)."),
+    ] = None,
+    modes: Annotated[
+        int, typer.Option("--modes", parser=WHOLE_NUMBER, help="Number of modes.")
+    ] = 12,
     plot: Annotated[
         Path | None,
-        typer.Option("--plot", help="Folder for one mode-shape figure per mode (PNG)."),
+        typer.Option("--plot", parser=path_value, help="Folder for one mode-shape figure per mode (PNG)."),
     ] = None,
     json_out: JsonOpt = False,
 ) -> None:
@@ -82,11 +133,17 @@ def modal(
     from rubsim.analysis.modal import modal as run_modal
     from rubsim.config.loader import load_rig
 
-    if speed < 0:
-        raise UsageError("--speed must be >= 0 rpm")
-    if modes < 1:
-        raise UsageError("--modes must be >= 1")
+    if speed is not None:
+        check_speed(speed, "--speed")
+    if plot is not None:
+        from rubsim.atomic import check_output_dir
+
+        check_output_dir(plot, "--plot", replaced=False)
     the_rig = load_rig(rig)
+    _check_modes(modes, the_rig)
+    if speed is None:
+        speed = default_modal_speed(the_rig)
+    check_bearing_speeds(the_rig, [speed], "--speed")
     result = run_modal(the_rig, speed * RPM, n_modes=modes)
     data = result.to_dict()
     if plot is not None:
@@ -120,7 +177,9 @@ def modal(
 def campbell(
     rig: RigArg,
     speeds: Annotated[str, typer.Option("--speeds", help="START:STOP:N in rpm.")],
-    modes: Annotated[int, typer.Option("--modes", help="Number of tracked modes.")] = 12,
+    modes: Annotated[
+        int, typer.Option("--modes", parser=WHOLE_NUMBER, help="Number of tracked modes.")
+    ] = 12,
     plot: PlotOpt = None,
     json_out: JsonOpt = False,
 ) -> None:
@@ -128,10 +187,13 @@ def campbell(
     from rubsim.analysis.campbell import campbell as run_campbell
     from rubsim.config.loader import load_rig
 
-    rpm = parse_speeds(speeds)
-    if modes < 1:
-        raise UsageError("--modes must be >= 1")
-    result = run_campbell(load_rig(rig), rpm * RPM, n_modes=modes)
+    _check_figure_path(plot)
+    the_rig = load_rig(rig)
+    _check_modes(modes, the_rig)
+    # per speed: eigenvalues, MAC, three labels and a complex shape per mode
+    rpm = parse_speeds(speeds, bytes_per_speed=8 + modes * (48 + 16 * the_rig.dofs.size))
+    check_bearing_speeds(the_rig, rpm, "--speeds")
+    result = run_campbell(the_rig, rpm * RPM, n_modes=modes)
     crit = result.critical_speeds()
     if plot is not None:
         from rubsim.plots.linear import plot_campbell
@@ -170,8 +232,10 @@ def bode(
     from rubsim.analysis.unbalance import unbalance_response
     from rubsim.config.loader import load_rig
 
+    _check_figure_path(plot)
     the_rig = load_rig(rig)
-    rpm = parse_speeds(speeds)
+    rpm = parse_speeds(speeds, bytes_per_speed=8 + 16 * the_rig.dofs.size)
+    check_bearing_speeds(the_rig, rpm, "--speeds")
     station = _station(the_rig, node)
     if not the_rig.unbalances:
         raise UsageError(f"rig {rig!r} has no [[unbalance]] to respond to")
@@ -215,9 +279,13 @@ def _station(rig, node: str):
 @clean_errors
 def simulate(
     rig: RigArg,
-    speed: Annotated[float | None, typer.Option("--speed", help="Constant speed, rpm.")] = None,
-    duration: Annotated[float, typer.Option("--duration", help="Simulated time, s.")] = 1.0,
-    dt: Annotated[float, typer.Option("--dt", help="Time step, s.")] = 1e-4,
+    speed: Annotated[
+        float | None, typer.Option("--speed", parser=NUMBER, help="Constant speed, rpm.")
+    ] = None,
+    duration: Annotated[
+        float, typer.Option("--duration", parser=NUMBER, help="Simulated time, s.")
+    ] = 1.0,
+    dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
     no_rub: Annotated[bool, typer.Option("--no-rub", help="Switch the contact off.")] = False,
     contact: Annotated[str, typer.Option("--contact", help="implicit or explicit.")] = "implicit",
     motor: Annotated[str, typer.Option("--motor", help="balance, pi or none.")] = "balance",
@@ -227,18 +295,25 @@ def simulate(
     ] = None,
     settle: Annotated[
         float | None,
-        typer.Option("--settle", help="Seconds skipped by statistics (default 1 s, or a fifth "
-                     "of a run shorter than 5 s)."),
+        typer.Option("--settle", parser=NUMBER, help="Seconds skipped by statistics "
+                     "(default 1 s, or a fifth of a run shorter than 5 s)."),
     ] = None,
-    clearance: Annotated[float | None, typer.Option("--clearance", help="Override, µm.")] = None,
-    friction: Annotated[float | None, typer.Option("--friction", help="Override μ.")] = None,
+    clearance: Annotated[
+        float | None,
+        typer.Option("--clearance", parser=NUMBER, help="Override the clearance, µm."),
+    ] = None,
+    friction: Annotated[
+        float | None,
+        typer.Option("--friction", parser=NUMBER, help="Override the friction coefficient μ."),
+    ] = None,
     contact_stiffness: Annotated[
-        float | None, typer.Option("--contact-stiffness", help="Override k_c, MN/m.")
+        float | None,
+        typer.Option("--contact-stiffness", parser=NUMBER, help="Override k_c, MN/m."),
     ] = None,
     initial: Annotated[str, typer.Option("--initial", help="steady or rest.")] = "steady",
-    out: Annotated[Path | None, typer.Option("--out", help="Results file (.nc).")] = None,
+    out: Annotated[Path | None, typer.Option("--out", parser=path_value, help="Results file (.nc).")] = None,
     continue_from: Annotated[
-        Path | None, typer.Option("--continue-from", help="Start from the end of this run.")
+        Path | None, typer.Option("--continue-from", parser=path_value, help="Start from the end of this run.")
     ] = None,
     summary_json: Annotated[
         bool, typer.Option("--summary-json", help="Print the run's summary as one JSON object.")
@@ -253,36 +328,69 @@ def simulate(
     if (speed is None) == (runup is None):
         raise UsageError("give --speed RPM or --runup START:STOP")
     profile = None
+    if speed is not None:
+        check_speed(speed, "--speed")
     if runup is not None:
         try:
             a, b = (float(v) for v in runup.split(":"))
         except ValueError:
             raise UsageError(f"--runup {runup!r}: expected START:STOP in rpm") from None
+        check_speed(a, "--runup START")
+        check_speed(b, "--runup STOP")
         profile = ((0.0, duration), (a, b))
-    options = RunOptions(
-        duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
-        contact_scheme=contact, motor=motor, initial=initial, settle=settle,
-        clearance=None if clearance is None else clearance * 1e-6, friction=friction,
-        contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
-    )
+    try:
+        options = RunOptions(
+            duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
+            contact_scheme=contact, motor=motor, initial=initial, settle=settle,
+            clearance=None if clearance is None else clearance * 1e-6, friction=friction,
+            contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+        )
+    except ValueError as err:  # RunOptions validates the values: each message names one
+        raise UsageError(str(err)) from None
+    if out is not None:
+        from rubsim.atomic import check_output_file
+
+        check_output_file(out, "--out")
     the_rig = load_rig(rig)
     previous = None
     if continue_from is not None:
         from rubsim.simulation.results import SimulationResult
+        from rubsim.simulation.results_file import check_continuable
 
         previous = SimulationResult.load(continue_from)
+        check_continuable(previous.dataset, continue_from)
     try:
         result = _run_with_progress(run_simulation, the_rig, options, previous)
     except SimulationDiverged as err:
         sys.stderr.write(f"error: {err}\n")
-        raise SystemExit(3) from None
-    if out is not None:
-        result.save(out)
+        raise SystemExit(EXIT_DIVERGED) from None
+    where, failure = _save_result(result, out)
     summary = result.summary(options.settle_s)
     if summary_json:
         print_json(summary)
     else:
-        _print_summary(summary, out)
+        _print_summary(summary, where)
+    if failure is not None:
+        kept = (f"the results were written to {where} instead" if where is not None else
+                "nor could a copy be written in the current or the temporary folder; only the "
+                "summary is left")
+        sys.stderr.write(f"error: could not write {out} ({os_error_line(failure)}); {kept}\n")
+        raise SystemExit(EXIT_NOT_SAVED)
+
+
+def _save_result(result, out: Path | None) -> tuple[Path | None, OSError | None]:
+    """Save a finished run at ``out``, or beside it (current folder, temp folder) if that fails.
+
+    Returns where it was written (None: nowhere) and the error at ``out`` (None: none).
+    """
+    from rubsim.atomic import save_with_fallback
+
+    if out is None:
+        return None, None
+    try:
+        return save_with_fallback(result.save, out)
+    except Exception as err:  # noqa: BLE001 -- save_with_fallback raises only OSError or
+        return None, err  # OutputPathError; either way the summary must still be printed
 
 
 def _run_with_progress(run, rig, options, previous=None):
@@ -321,20 +429,30 @@ def _print_summary(summary: dict, out: Path | None) -> None:
 def report(
     run: Annotated[Path, typer.Argument(help="Results file of a simulation (.nc).")],
     baseline: Annotated[
-        Path | None, typer.Option("--baseline", help="Results file of the same run without rub.")
+        Path | None, typer.Option("--baseline", parser=path_value, help="Results file of the same run without rub.")
     ] = None,
-    out: Annotated[Path, typer.Option("--out", help="Report folder.")] = Path("rubsim-report"),
+    out: Annotated[
+        Path, typer.Option("--out", parser=path_value, help="Report folder (new, or a previous report: replaced).")
+    ] = Path("rubsim-report"),
     settle: Annotated[
-        float | None, typer.Option("--settle", help="Seconds skipped (default: the run's).")
+        float | None,
+        typer.Option("--settle", parser=NUMBER, help="Seconds skipped (default: the run's)."),
     ] = None,
     json_out: JsonOpt = False,
 ) -> None:
     """Symptom report of a run (compared with its baseline): Markdown, PNG figures, JSON."""
+    from rubsim.atomic import check_output_dir
     from rubsim.report.writer import report_json, write_report
+    from rubsim.simulation.options import check_settle
     from rubsim.simulation.results import SimulationResult
 
+    check_output_dir(out, "--out")
     result = SimulationResult.load(run)
     base = SimulationResult.load(baseline) if baseline is not None else None
+    if settle is not None:
+        for r in (result, base) if base is not None else (result,):
+            t = r.time
+            check_settle(settle, float(t[-1] - t[0]))
     path = write_report(result, baseline=base, out_dir=out, settle=settle)
     if json_out:
         print_json(report_json(result, baseline=base, settle=settle))
@@ -345,22 +463,37 @@ def report(
 @app.command()
 @clean_errors
 def paper(
-    out: Annotated[Path, typer.Option("--out", help="Report folder.")] = Path("rubsim-results"),
+    out: Annotated[
+        Path, typer.Option("--out", parser=path_value, help="Report folder (new, or a previous report: replaced).")
+    ] = Path("rubsim-results"),
     rig: Annotated[str, typer.Option("--rig", help="Rig to study.")] = "modarot",
-    duration: Annotated[float, typer.Option("--duration", help="Seconds per run.")] = 10.0,
-    dt: Annotated[float, typer.Option("--dt", help="Time step, s.")] = 1e-4,
-    settle: Annotated[float, typer.Option("--settle", help="Seconds skipped by statistics.")] = 3.0,
-    workers: Annotated[int, typer.Option("--workers", help="Parallel simulations.")] = 2,
+    duration: Annotated[
+        float, typer.Option("--duration", parser=NUMBER, help="Seconds per run.")
+    ] = 10.0,
+    dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
+    settle: Annotated[
+        float, typer.Option("--settle", parser=NUMBER, help="Seconds skipped by statistics.")
+    ] = 3.0,
+    workers: Annotated[
+        int, typer.Option("--workers", parser=WHOLE_NUMBER, help="Parallel simulations.")
+    ] = 2,
     contact: Annotated[
         str, typer.Option("--contact", help="implicit (rubsim) or explicit (the paper's scheme).")
     ] = "implicit",
     json_out: JsonOpt = False,
 ) -> None:
     """Reproduce the seed paper's study: modal and Bode analyses, six runs, a report."""
+    from rubsim.atomic import atomic_dir, check_output_dir
+    from rubsim.simulation.options import check_settle
     from rubsim.study.paper import StudyOptions, run_paper_study
 
-    opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
-                        contact_scheme=contact)
+    check_settle(settle, duration)
+    try:
+        opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
+                            contact_scheme=contact)
+    except ValueError as err:  # StudyOptions validates the values: each message names one
+        raise UsageError(str(err)) from None
+    target = check_output_dir(out, "--out")
     console = _console()
     if not json_out:
         console.print(f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub), {duration:g} s each")
@@ -371,7 +504,9 @@ def paper(
             stage_seen.add(stage)
             console.print(f"  {stage} ...")
 
-    study = run_paper_study(out, opts, progress=progress)
+    with atomic_dir(target) as staging:  # built beside the target, swapped in when complete
+        study = run_paper_study(staging, opts, progress=progress)
+    study.report = str(out / Path(study.report).relative_to(staging))
     if json_out:
         from dataclasses import asdict
 

@@ -31,6 +31,7 @@ from scipy.optimize import linear_sum_assignment
 from rubsim.analysis.modal import RPM, ModeSet, _frequency_props, _str_or_empty, solve_modes
 from rubsim.assembly import assemble
 from rubsim.dofs import DofMap
+from rubsim.errors import InputError
 from rubsim.model.rig import Rig
 
 
@@ -245,7 +246,10 @@ def campbell(
         system = assemble(rig, float(speed))
         ms = solve_modes(system, n_c, sigma=sigma, v0=v0, rigid_tol=rigid_tol, tol=tol)
         if ms.eigenvalues.size < n_modes:
-            raise ValueError(f"only {ms.eigenvalues.size} modes found at {speed:.4g} rad/s")
+            raise InputError(
+                f"only {ms.eigenvalues.size} modes found at {speed * 30 / np.pi:.4g} rpm; "
+                f"ask for fewer than {n_modes} modes"
+            )
         if previous is None:
             order = np.arange(n_modes)
             shapes = np.zeros((n_s, n_modes, ms.shapes.shape[0]), complex)

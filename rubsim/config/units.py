@@ -86,7 +86,7 @@ def parse_quantity(value: float | str, dimension: str) -> float:
         x = float(number)
     except ValueError:
         raise ValueError(f"cannot read {text!r} as '<number> <unit>'") from None
-    unit = unit.strip()
+    unit = unit.strip().replace("\u03bc", "\u00b5")  # Greek mu (μm) reads as micro sign (µm)
     if not unit:
         return x
     if unit not in _UNITS:

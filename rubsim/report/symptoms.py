@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import detrend
 
+from rubsim.errors import InputError
 from rubsim.plots import records as rec
 from rubsim.signal.contact_stats import contact_statistics
 from rubsim.signal.spectrum import band_rms
@@ -324,11 +325,11 @@ def _check_comparable(result: SimulationResult, baseline: SimulationResult) -> N
     """Refuse a baseline of another rig or another speed: its symptoms would mean nothing."""
     rig, base_rig = result.dataset.attrs.get("rig"), baseline.dataset.attrs.get("rig")
     if rig != base_rig:
-        raise ValueError(f"baseline is a run of rig {base_rig!r}, the run is of {rig!r}")
+        raise InputError(f"baseline is a run of rig {base_rig!r}, the run is of {rig!r}")
     speed = rec.mean_speed_hz(result, None)
     base_speed = rec.mean_speed_hz(baseline, None)
     if abs(speed / base_speed - 1.0) > SAME_SPEED_TOLERANCE:
-        raise ValueError(
+        raise InputError(
             f"baseline runs at {60 * base_speed:.0f} rpm, the run at {60 * speed:.0f} rpm: "
             "compare runs at the same speed"
         )

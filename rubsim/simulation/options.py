@@ -6,6 +6,8 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from rubsim.errors import InputError
+
 RPM = 2.0 * math.pi / 60.0
 
 #: Statistics skip this much of the start of a run unless told otherwise, s (or a fifth of a
@@ -17,6 +19,20 @@ DEFAULT_SETTLE_FRACTION = 0.2
 def default_settle(duration: float) -> float:
     """Seconds the statistics skip when not told: 1 s, or a fifth of a shorter record."""
     return min(DEFAULT_SETTLE_S, DEFAULT_SETTLE_FRACTION * duration)
+
+
+def check_settle(settle: float, duration: float) -> None:
+    """The one settle-time rule (``simulate`` and ``report``): 0 <= settle < duration.
+
+    Raises
+    ------
+    rubsim.errors.InputError
+        Naming the value and the duration.
+    """
+    if not (math.isfinite(settle) and 0.0 <= settle < duration):
+        raise InputError(
+            f"settle: {settle:g} s: must be >= 0 s and shorter than the run ({duration:g} s)"
+        )
 
 
 @dataclass(frozen=True)
@@ -81,8 +97,6 @@ class RunOptions:
             (self.motor in ("balance", "pi", "none"), "motor", "must be balance, pi or none"),
             (self.initial in ("steady", "rest"), "initial", "must be 'steady' or 'rest'"),
             (self.motor_bandwidth_hz > 0, "motor_bandwidth_hz", "must be > 0 Hz"),
-            (self.settle is None or 0 <= self.settle < self.duration, "settle",
-             "must be >= 0 s and shorter than the duration"),
             ((self.speed_rpm is None) != (self.profile is None), "speed",
              "give either a constant speed or a speed profile"),
         ]
@@ -92,6 +106,8 @@ class RunOptions:
         for ok, name, why in checks:
             if not ok:
                 raise ValueError(f"{name}: {why}")
+        if self.settle is not None:
+            check_settle(self.settle, self.duration)
         if self.speed_rpm is not None and self.speed_rpm <= 0:
             raise ValueError("speed: must be > 0 rpm")
         if self.profile is not None:

@@ -57,15 +57,16 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str | Path) -> SimulationResult:
-        """Read a result saved by :meth:`save`."""
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: no such results file")
-        try:
-            with xr.open_dataset(path, engine="scipy") as ds:
-                return cls(ds.load())
-        except (OSError, ValueError, TypeError) as err:
-            raise ValueError(f"{path}: not a rubsim results file ({err})") from None
+        """Read a result saved by :meth:`save`, checked first (see results_file.open_results).
+
+        Raises
+        ------
+        rubsim.errors.ResultsFileError
+            Missing, unreadable, not a rubsim run, or records too large for this machine.
+        """
+        from rubsim.simulation.results_file import open_results
+
+        return cls(open_results(path))
 
     # -- convenience -------------------------------------------------------------------
     @property

@@ -22,6 +22,7 @@ from rubsim.analysis.static import static_deflection, static_load_vector
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.assembly import assemble
 from rubsim.dofs import HOUSING_DOF
+from rubsim.errors import InputError
 from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
 from rubsim.integrate.newmark import NewmarkIntegrator, NewmarkResult, NewmarkState
 from rubsim.integrate.specs import (
@@ -209,7 +210,7 @@ def _concatenate(parts: list[NewmarkResult]) -> dict[str, np.ndarray]:
 def _saved_state(rig: Rig, previous: SimulationResult, opts: RunOptions) -> NewmarkState:
     ds = previous.dataset
     if ds.attrs.get("rig") != rig.name or ds.sizes.get("dof") != rig.dofs.size:
-        raise ValueError(
+        raise InputError(
             f"continue: the saved run is of rig {ds.attrs.get('rig')!r} with "
             f"{ds.sizes.get('dof')} DOF, not of {rig.name!r} with {rig.dofs.size}"
         )
@@ -253,7 +254,7 @@ def simulate(
         For options that do not fit the rig.
     """
     if options.rub and rig.contact is None:
-        raise ValueError(f"rig {rig.name!r} has no [contact]; run with rub off")
+        raise InputError(f"rig {rig.name!r} has no [contact]; run with rub off (--no-rub)")
     rig = _with_overrides(rig, options)
     t_wall = wallclock.perf_counter()
     t_offset = float(continue_from.dataset.attrs["final_time"]) if continue_from else 0.0

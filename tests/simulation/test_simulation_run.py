@@ -73,7 +73,7 @@ def test_loading_a_non_results_file_is_a_clear_error(tmp_path):
     bad.write_text("hello")
     with pytest.raises(ValueError, match="not a rubsim results file"):
         SimulationResult.load(bad)
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(ValueError, match="no such results file"):  # a ResultsFileError
         SimulationResult.load(tmp_path / "missing.nc")
 
 
