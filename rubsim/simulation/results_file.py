@@ -76,11 +76,11 @@ def check_results_dataset(ds: xr.Dataset, path: str | Path, max_bytes: int | Non
     total = sum(int(np.prod(v.shape, dtype=float)) * v.dtype.itemsize
                 for v in ds.variables.values())
     if total > limit:
-        biggest = max(ds.variables.values(), key=lambda v: v.size * v.dtype.itemsize)
-        shape = " x ".join(f"{d} {n}" for d, n in zip(biggest.dims, biggest.shape))
+        name, big = max(ds.variables.items(), key=lambda kv: kv[1].size * kv[1].dtype.itemsize)
+        shape = " x ".join(f"{d} {n}" for d, n in zip(big.dims, big.shape))
         raise ResultsFileError(
-            f"{path}: its records would take {_gib(total)} in memory (the largest, "
-            f"{biggest.name}, is {shape}); the limit here is {_gib(limit)}"
+            f"{path}: its records would take {_gib(total)} in memory (the largest, {name}, is "
+            f"{shape}); the limit here is {_gib(limit)}"
         )
     for key in ("options", "counters"):
         try:
