@@ -223,7 +223,7 @@ def test_nowhere_to_save_still_prints_the_summary(tmp_path, monkeypatch):
 
 
 def test_full_disk_during_a_report_is_one_line_and_no_debris(tmp_path, monkeypatch, run_file):
-    import rubsim.report.writer as writer
+    from rubsim.report import writer
 
     rep = tmp_path / "rep"
     res = runner.invoke(app, ["report", str(run_file), "--out", str(rep)])
