@@ -36,6 +36,10 @@ class UsageError(InputError):
 MAX_SPEEDS = 10_000
 #: Speeds above this are not a machine's, rpm (the fastest turbomachines run at ~0.5 M rpm).
 MAX_RPM = 1.0e6
+#: Non-zero speeds below this are refused, rpm: the unbalance force (~ speed²) and the
+#: inertia terms vanish below round-off of the stiffness, and a free rigid-body mode makes
+#: the dynamic stiffness numerically singular.
+MIN_RPM = 0.01
 GIB = 1024.0**3
 
 
@@ -202,6 +206,9 @@ def parse_speeds(text: str, option: str = "--speeds", bytes_per_speed: float = 0
         raise UsageError(f"{option} {text!r}: need 0 <= START < STOP and N >= 2")
     if stop > MAX_RPM:
         raise UsageError(f"{option} {text!r}: STOP above {MAX_RPM:.0f} rpm is no machine's speed")
+    if 0 < (start if start > 0 else (stop - start) / max(n - 1, 1)) < MIN_RPM:
+        raise UsageError(f"{option} {text!r}: speeds between 0 and {MIN_RPM:g} rpm cannot be "
+                         f"resolved; use 0 or speeds from {MIN_RPM:g} rpm on")
     if n > MAX_SPEEDS:
         need = f" (it would need about {n * bytes_per_speed / GIB:.3g} GiB)" if bytes_per_speed else ""
         raise UsageError(
@@ -212,9 +219,10 @@ def parse_speeds(text: str, option: str = "--speeds", bytes_per_speed: float = 0
 
 
 def check_speed(rpm: float, option: str = "--speed", minimum: float = 0.0) -> float:
-    """A single speed given in rpm: finite, >= ``minimum`` and below :data:`MAX_RPM`."""
-    if not (math.isfinite(rpm) and minimum <= rpm <= MAX_RPM):
-        raise UsageError(f"{option} {rpm:g}: give a speed from {minimum:g} to {MAX_RPM:.0f} rpm")
+    """A single speed given in rpm: finite, 0 or from :data:`MIN_RPM` to :data:`MAX_RPM`."""
+    if not (math.isfinite(rpm) and minimum <= rpm <= MAX_RPM) or 0 < rpm < MIN_RPM:
+        raise UsageError(f"{option} {rpm:g}: give 0 or a speed from {MIN_RPM:g} to "
+                         f"{MAX_RPM:.0f} rpm")
     return rpm
 
 
