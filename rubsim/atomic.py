@@ -63,12 +63,24 @@ def _remove(path: Path) -> None:
 
 
 def _on_signal(signum, frame) -> None:
-    """Remove every part being written, then let the signal do what it did before."""
+    """Remove every part this process is writing, then let the signal do what it did before."""
     for part in list(_live_parts):
         _remove(part)
     _live_parts.clear()
     _restore_handlers()
     os.kill(os.getpid(), signum)
+
+
+def _forget_parent_parts() -> None:
+    """In a forked child (a worker): the parent's parts are not the child's to remove."""
+    _live_parts.clear()
+    for signum, handler in _previous_handlers.items():
+        signal.signal(signum, handler)
+    _previous_handlers.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_parent_parts)
 
 
 def _restore_handlers() -> None:

@@ -271,3 +271,53 @@ def test_save_with_fallback_writes_beside_on_a_full_disk(tmp_path, monkeypatch):
     assert err.errno == errno.ENOSPC
     assert where.parent == tmp_path and where.name.startswith("rubsim-unsaved-run-")
     assert where.suffix == ".nc" and where.read_text() == "result"
+
+
+_KILLED_SIMULATE = """
+import sys, time
+import xarray as xr
+from rubsim.cli import app
+
+real = xr.Dataset.to_netcdf
+
+def slow(self, path, *args, **kwargs):
+    real(self, path, *args, **kwargs)
+    print(path, flush=True)
+    time.sleep(30)
+
+xr.Dataset.to_netcdf = slow
+app(["simulate", "two_disk", "--speed", "700", "--duration", "0.05", "--out", sys.argv[1]])
+"""
+
+
+def test_simulate_killed_while_saving_leaves_no_part(tmp_path):
+    """`timeout`, SLURM, docker stop: SIGTERM while the results file is being written."""
+    target = tmp_path / "r.nc"
+    target.write_bytes(b"previous run")
+    proc = subprocess.Popen([sys.executable, "-c", _KILLED_SIMULATE, str(target)],
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    part = Path(proc.stdout.readline().strip())
+    assert part.parent == tmp_path and part.name.endswith(".part") and part.exists()
+    proc.terminate()
+    assert proc.wait(timeout=30) == -signal.SIGTERM
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc"]
+    assert target.read_bytes() == b"previous run"
+
+
+def test_forked_worker_does_not_remove_the_parents_parts(tmp_path):
+    """A worker process forked during a report build (the paper's pool) that is terminated
+    must not take the parent's staging folder with it."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    with atomic_dir(tmp_path / "rep") as staging:
+        (staging / "report.md").write_text("# building")
+        worker = ctx.Process(target=time.sleep, args=(30,))
+        worker.start()
+        time.sleep(0.2)
+        worker.terminate()
+        worker.join(10)
+        assert worker.exitcode == -signal.SIGTERM
+        assert (staging / "report.md").exists()
+    assert (tmp_path / "rep" / "report.md").read_text() == "# building"
