@@ -8,6 +8,7 @@ whose results could not be written where asked (written elsewhere, and the line 
 
 from __future__ import annotations
 
+import errno
 import functools
 import json
 import math
@@ -324,6 +325,8 @@ def clean_errors(func: Callable) -> Callable:
             sys.stderr.write(f"error: {' '.join(str(err).split())}\n")
             raise SystemExit(EXIT_INPUT) from None
         except OSError as err:
+            if err.errno == errno.EPIPE:  # stdout closed by the reader (| head): not an error
+                raise
             sys.stderr.write(f"error: {os_error_line(err)}\n")
             raise SystemExit(EXIT_INPUT) from None
         except MemoryError:
