@@ -13,6 +13,7 @@ import functools
 import json
 import math
 import os
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -98,7 +99,8 @@ class BadValue(typer.BadParameter):
     def accepted(self) -> str:
         """What the option accepts, e.g. ``a plain finite number (constant speed, rpm)``."""
         what = self.what
-        help_text = (getattr(self.param, "help", None) or "").strip().rstrip(".")
+        help_text = re.sub(r"\s*\([^)]*\)", "", getattr(self.param, "help", None) or "")
+        help_text = help_text.strip().rstrip(".")
         return f"{what} ({help_text[:1].lower()}{help_text[1:]})" if help_text else what
 
 
