@@ -460,7 +460,11 @@ def report(
     from rubsim.simulation.options import check_settle
     from rubsim.simulation.results import SimulationResult
 
-    check_output_dir(out, "--out")
+    target = check_output_dir(out, "--out").resolve()
+    for given in (run, baseline):
+        if given is not None and target in Path(given).resolve().parents:
+            raise UsageError(f"{given} is inside --out {str(out)!r}, which is replaced as a "
+                             "whole; give another --out")
     result = SimulationResult.load(run)
     base = SimulationResult.load(baseline) if baseline is not None else None
     if settle is not None:
@@ -520,7 +524,8 @@ def paper(
 
     with atomic_dir(target) as staging:  # built beside the target, swapped in when complete
         study = run_paper_study(staging, opts, progress=progress)
-    study.report = str(out / Path(study.report).relative_to(staging))
+        study.report = str(out / Path(study.report).relative_to(staging))
+        _retarget(staging, out)
     if json_out:
         from dataclasses import asdict
 
@@ -533,6 +538,16 @@ def paper(
         table.add_row(f"{f['speed_rpm']:g}", f["claim"], "yes" if f["held"] else "NO")
     console.print(table)
     console.print(f"report: {study.report}  ({study.wall_s:.0f} s)")
+
+
+def _retarget(staging: Path, out: Path) -> None:
+    """Paths into the staging folder, in the study's JSON, name the final folder instead."""
+    from rubsim.atomic import write_text_atomic
+
+    for path in staging.glob("*.json"):
+        text = path.read_text(encoding="utf-8")
+        if str(staging) in text:
+            write_text_atomic(path, text.replace(str(staging), str(out)))
 
 
 def main() -> None:

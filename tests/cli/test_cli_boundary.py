@@ -329,3 +329,14 @@ def test_greek_mu_reads_as_micro_sign(tmp_path):
         rigs[mu] = load_rig(path)
     assert rigs["\u03bc"].shaft_diameter_at(0) == rigs["\u00b5"].shaft_diameter_at(0)
     assert rigs["\u03bc"].shaft_diameter_at(0) == pytest.approx(0.05)
+
+
+def test_report_never_replaces_the_folder_holding_its_run(tmp_path, run_file):
+    rep = tmp_path / "rep"
+    rep.mkdir()
+    (rep / "report.md").write_text("# old")
+    inside = rep / "r.nc"
+    inside.write_bytes(run_file.read_bytes())
+    line = _one_error_line(runner.invoke(app, ["report", str(inside), "--out", str(rep)]))
+    assert "inside --out" in line
+    assert inside.read_bytes() == run_file.read_bytes()

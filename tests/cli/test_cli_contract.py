@@ -112,6 +112,9 @@ def test_paper_command_json(tmp_path):
     assert len(data["comparison"]) == 3
     assert data["findings"] and all("held" in f for f in data["findings"])
     assert (tmp_path / "report.md").is_file()
+    # built beside and swapped in: no path names the staging folder
+    assert ".part" not in (tmp_path / "study.json").read_text()
+    assert data["report"] == str(tmp_path / "report.md")
 
 
 def test_report_command_json_self_comparison(tmp_path):
