@@ -40,6 +40,8 @@ from pathlib import Path
 
 from rubsim.errors import OutputPathError
 
+#: Files that mark a folder as a rubsim report (beside report.md): ``report`` and ``paper``.
+REPORT_MARKERS = ("symptoms.json", "study.json")
 #: A part file without an owner process id (older rubsim) counts as stale after this long, s.
 STALE_AGE_S = 3600.0
 #: Characters of the target name kept in a part file's name (the rest would not fit NAME_MAX).
@@ -298,8 +300,8 @@ def check_output_dir(path: str | Path, option: str = "--out", replaced: bool = T
     """Check that a folder can be written at ``path``, before any long computation.
 
     With ``replaced`` (a report, built beside and swapped in by :func:`atomic_dir`) an existing
-    folder is accepted only if it is empty or a previous rubsim report (it holds
-    ``report.md``), since it is replaced as a whole; without, files are added to the folder.
+    folder is accepted only if it is empty or a previous rubsim report (``report.md`` with
+    ``symptoms.json`` or ``study.json``), since it is replaced as a whole; without, files are added to the folder.
 
     Returns
     -------
@@ -330,11 +332,12 @@ def check_output_dir(path: str | Path, option: str = "--out", replaced: bool = T
         if not stat.S_ISDIR(st.st_mode):
             _refuse_special(st, option, text, "folders")
             raise OutputPathError(f"{option} {text!r}: is a file; give a folder name")
-        entries = os.listdir(target) if replaced else []
-        if entries and "report.md" not in entries:
+        entries = set(os.listdir(target)) if replaced else set()
+        if entries and not ("report.md" in entries and entries & set(REPORT_MARKERS)):
             raise OutputPathError(
-                f"{option} {text!r}: the folder exists and is not a rubsim report (no "
-                "report.md); it would be replaced as a whole, so give a new folder"
+                f"{option} {text!r}: the folder exists and is not a rubsim report (report.md "
+                "with symptoms.json or study.json); it would be replaced as a whole, so give "
+                "a new folder"
             )
     _check_folder_writable(absolute.parent if replaced else absolute, option, text)
     return target

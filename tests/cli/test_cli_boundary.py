@@ -335,6 +335,7 @@ def test_report_never_replaces_the_folder_holding_its_run(tmp_path, run_file):
     rep = tmp_path / "rep"
     rep.mkdir()
     (rep / "report.md").write_text("# old")
+    (rep / "symptoms.json").write_text("{}")
     inside = rep / "r.nc"
     inside.write_bytes(run_file.read_bytes())
     line = _one_error_line(runner.invoke(app, ["report", str(inside), "--out", str(rep)]))

@@ -101,9 +101,13 @@ def test_report_folder_checks(tmp_path, monkeypatch):
     (tmp_path / "mine" / "thesis.tex").write_text("precious")
     (tmp_path / "old_report").mkdir()
     (tmp_path / "old_report" / "report.md").write_text("# old")
+    (tmp_path / "old_report" / "symptoms.json").write_text("{}")
+    (tmp_path / "notes").mkdir()
+    (tmp_path / "notes" / "report.md").write_text("my own report")
     for given, message in [("", "empty"), (".", "folder of its own"), ("/", "folder of its own"),
                            ("file", "is a file"), ("mine", "not a rubsim report"),
-                           ("file/rep", "is a file, not a folder")]:
+                           ("file/rep", "is a file, not a folder"),
+                           ("notes", "not a rubsim report")]:
         with pytest.raises(OutputPathError, match=message):
             check_output_dir(given)
     check_output_dir("old_report")
