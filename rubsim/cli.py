@@ -482,7 +482,9 @@ def report(
 @clean_errors
 def paper(
     out: Annotated[
-        Path, typer.Option("--out", parser=path_value, help="Report folder (new, or a previous report: replaced).")
+        Path,
+        typer.Option("--out", parser=path_value,
+                     help="Report folder (new, or a previous report: replaced)."),
     ] = Path("rubsim-results"),
     rig: Annotated[str, typer.Option("--rig", help="Rig to study.")] = "modarot",
     duration: Annotated[
@@ -490,31 +492,44 @@ def paper(
     ] = 10.0,
     dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
     settle: Annotated[
-        float, typer.Option("--settle", parser=NUMBER, help="Seconds skipped by statistics.")
+        float,
+        typer.Option("--settle", parser=NUMBER,
+                     help="Start of the statistics window, s (to the end of each run)."),
     ] = 3.0,
     workers: Annotated[
         int, typer.Option("--workers", parser=WHOLE_NUMBER, help="Parallel simulations.")
     ] = 2,
     contact: Annotated[
-        str, typer.Option("--contact", help="implicit (rubsim) or explicit (the paper's scheme).")
-    ] = "implicit",
+        str,
+        typer.Option(
+            "--contact",
+            help="both (rubsim's implicit contact leading, the paper's explicit beside it), "
+            "implicit or explicit.",
+        ),
+    ] = "both",
     json_out: JsonOpt = False,
 ) -> None:
-    """Reproduce the seed paper's study: modal and Bode analyses, six runs, a report."""
+    """Reproduce the seed paper's study: modal and Bode analyses, rub / no-rub runs, a report."""
     from rubsim.atomic import atomic_dir, check_output_dir
     from rubsim.simulation.options import check_settle
-    from rubsim.study.paper import StudyOptions, run_paper_study
+    from rubsim.study.paper import SCHEMES, StudyOptions, run_paper_study
 
+    if contact not in ("both", *SCHEMES):
+        raise UsageError(f"--contact must be both, implicit or explicit, got {contact!r}")
+    schemes = SCHEMES if contact == "both" else (contact,)
     check_settle(settle, duration)
     try:
         opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
-                            contact_scheme=contact)
+                            contact_schemes=schemes)
     except ValueError as err:  # StudyOptions validates the values: each message names one
         raise UsageError(str(err)) from None
     target = check_output_dir(out, "--out")
     console = _console()
     if not json_out:
-        console.print(f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub), {duration:g} s each")
+        console.print(
+            f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub) x {', '.join(schemes)} contact, "
+            f"{duration:g} s each, statistics from {settle:g} s"
+        )
     stage_seen = set()
 
     def progress(stage: str, fraction: float) -> None:
@@ -544,7 +559,7 @@ def _retarget(staging: Path, out: Path) -> None:
     """Paths into the staging folder, in the study's JSON, name the final folder instead."""
     from rubsim.atomic import write_text_atomic
 
-    for path in staging.glob("*.json"):
+    for path in staging.rglob("*.json"):
         text = path.read_text(encoding="utf-8")
         if str(staging) in text:
             write_text_atomic(path, text.replace(str(staging), str(out)))
