@@ -15,6 +15,7 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
+from rubsim.errors import InputError
 from rubsim.simulation.options import RunOptions
 
 #: Per-step cost model, µs: fixed + per DOF.
@@ -123,7 +124,7 @@ def check_fits(est: RunEstimate, out: str | Path | None, every: int = 1) -> None
         Too many steps, more memory than available, or a file larger than the free space.
     """
     if est.steps > MAX_STEPS:
-        raise ValueError(
+        raise InputError(
             f"run size: {est.steps:.3g} steps (duration / dt) is more than the limit of "
             f"{MAX_STEPS:.0e} (about {duration_text(est.seconds)} at {est.dof} DOF); "
             f"shorten --duration or lengthen --dt"
@@ -133,7 +134,7 @@ def check_fits(est: RunEstimate, out: str | Path | None, every: int = 1) -> None
         hint = ("use --record-every or fewer --record groups" if out is not None else
                 "give --out FILE (records stream to disk) or --record-every "
                 f"{max(2, int(est.memory_bytes / (MEMORY_SHARE * free) * every) + 1)}")
-        raise ValueError(
+        raise InputError(
             f"run size: {est.records:.3g} records need about {_size(est.memory_bytes)} of "
             f"memory, {_size(free)} available; {hint}"
         )
@@ -142,7 +143,7 @@ def check_fits(est: RunEstimate, out: str | Path | None, every: int = 1) -> None
         need = 2 * est.file_bytes  # the segments and the joined file, at the end
         if need > disk:
             factor = int(need / max(disk, 1) * every) + 1
-            raise ValueError(
+            raise InputError(
                 f"run size: the results file will be about {_size(est.file_bytes)} "
                 f"(twice that while it is joined), {_size(disk)} free at "
                 f"{_existing_parent(Path(out))}; use --record-every {factor} or fewer "

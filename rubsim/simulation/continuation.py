@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from rubsim.errors import InputError
 from rubsim.integrate.newmark import NewmarkState
 from rubsim.model.rig import Rig
 from rubsim.simulation.options import RPM, RunOptions
@@ -87,13 +88,13 @@ def check_continuation(rig: Rig, fingerprint: str, previous, opts: RunOptions) -
     ds = previous.dataset
     attrs = ds.attrs
     if attrs.get("rig") != rig.name or ds.sizes.get("dof") != rig.dofs.size:
-        raise ValueError(
+        raise InputError(
             f"continue-from: the saved run is of rig {attrs.get('rig')!r} with "
             f"{ds.sizes.get('dof')} DOF, not of {rig.name!r} with {rig.dofs.size}"
         )
     saved_hash = attrs.get("rig_hash")
     if saved_hash is not None and str(saved_hash) != fingerprint:
-        raise ValueError(
+        raise InputError(
             f"continue-from: the saved run is of another version of rig {rig.name!r} "
             f"(rig hash {saved_hash}, this rig {fingerprint}); its state does not fit"
         )
@@ -101,24 +102,24 @@ def check_continuation(rig: Rig, fingerprint: str, previous, opts: RunOptions) -
         try:
             value = float(attrs[name])
         except (KeyError, TypeError, ValueError):
-            raise ValueError(f"continue-from: the file has no valid {name}") from None
+            raise InputError(f"continue-from: the file has no valid {name}") from None
         if not math.isfinite(value):
-            raise ValueError(f"continue-from: {name} = {value} in the file is not finite")
+            raise InputError(f"continue-from: {name} = {value} in the file is not finite")
     if float(attrs["final_time"]) < 0:
-        raise ValueError("continue-from: final_time in the file is negative")
+        raise InputError("continue-from: final_time in the file is negative")
     for name in ("final_x", "final_v", "final_a"):
         if name not in ds:
-            raise ValueError(f"continue-from: the file has no {name} (not a rubsim results file)")
+            raise InputError(f"continue-from: the file has no {name} (not a rubsim results file)")
         values = ds[name].values
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             dof_name = rig.dofs.names()[bad[0]]
-            raise ValueError(f"continue-from: {name} of DOF {bad[0]} ({dof_name}) = "
+            raise InputError(f"continue-from: {name} of DOF {bad[0]} ({dof_name}) = "
                              f"{values[bad[0]]} in the file is not finite")
     speed = saved_speed(attrs, previous.options)
     jump = speed is not None and abs(opts.start_speed - speed) > SPEED_MATCH * abs(speed)
     if jump and not opts.allow_speed_change:
-        raise ValueError(
+        raise InputError(
             f"continue-from: the saved run ends at {speed / RPM:.6g} rpm but this run "
             f"starts at {opts.start_speed / RPM:.6g} rpm; start at the saved speed (a "
             f"--runup from it) or pass --allow-speed-change to jump"

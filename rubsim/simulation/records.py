@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rubsim.dofs import HOUSING_DOF
+from rubsim.errors import InputError
 from rubsim.integrate.newmark import NewmarkResult, NewmarkState
 from rubsim.model.rig import Rig
 from rubsim.simulation.options import RECORD_GROUPS
@@ -78,7 +79,7 @@ def parse_groups(text: str) -> tuple[str, ...]:
         return GROUPS
     unknown = [n for n in names if n not in GROUPS]
     if unknown or not names:
-        raise ValueError(f"record: unknown probe group {unknown[0] if unknown else text!r} "
+        raise InputError(f"record: unknown probe group {unknown[0] if unknown else text!r} "
                          f"(groups: {', '.join(GROUPS)}, or all)")
     return tuple(g for g in GROUPS if g in names)
 

@@ -48,16 +48,6 @@ def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     return Path(path)
 
 
-def _engine(path: Path) -> str:
-    with open(path, "rb") as f:
-        magic = f.read(8)
-    if magic.startswith(b"CDF"):
-        return "scipy"  # NetCDF3, files of earlier versions
-    if magic.startswith(b"\x89HDF"):
-        return "h5netcdf"
-    raise ValueError("neither NetCDF3 nor NetCDF4/HDF5")
-
-
 def _load_partial(folder: Path) -> xr.Dataset:
     """The segments a killed streamed run left, as one dataset (records up to its last
     finished chunk, the state that chunk ended in)."""
@@ -134,32 +124,24 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str | Path) -> SimulationResult:
-        """Read a result saved by :meth:`save` or streamed by a run (NetCDF4 or NetCDF3).
+        """Read a result saved by :meth:`save` or streamed by a run (NetCDF4 or NetCDF3), or
+        the ``NAME.partial`` folder a killed streamed run left; checked first (see
+        :func:`rubsim.simulation.results_file.open_results`).
 
         Files up to ``LOAD_WHOLE_BYTES`` are read into memory; larger ones stay open and each
         variable is read when used.
+
+        Raises
+        ------
+        rubsim.errors.ResultsFileError
+            Missing, unreadable, not a rubsim run, or records too large for this machine.
         """
+        from rubsim.simulation.results_file import open_results
+
         path = Path(path)
-        if path.is_dir():
+        if path.is_dir() and any(path.glob("[0-9]*.nc")):
             return cls(_load_partial(path))
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: no such results file")
-        try:
-            engine = _engine(path)
-            whole = path.stat().st_size <= LOAD_WHOLE_BYTES
-            # lazily: cache=False, so a variable read for a statistic is not kept afterwards
-            ds = xr.open_dataset(path, engine=engine, cache=whole)
-            if "station_node" in ds.data_vars:
-                ds = ds.set_coords("station_node")
-            if "time" not in ds.dims or "rig" not in ds.attrs:
-                ds.close()
-                raise ValueError("no time records or no rig attribute")
-            if whole:
-                with ds:
-                    ds = ds.load()
-        except (OSError, ValueError, TypeError, KeyError) as err:
-            raise ValueError(f"{path}: not a rubsim results file ({err})") from None
-        return cls(ds)
+        return cls(open_results(path, lazy_above=LOAD_WHOLE_BYTES))
 
     # -- convenience -------------------------------------------------------------------
     @property

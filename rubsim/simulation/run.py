@@ -23,6 +23,7 @@ from rubsim.analysis.static import seal_interference, static_deflection, static_
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.assembly import assemble
 from rubsim.dofs import HOUSING_DOF
+from rubsim.errors import InputError
 from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
 from rubsim.integrate.newmark import NewmarkIntegrator
 from rubsim.integrate.specs import (
@@ -256,7 +257,7 @@ def simulate(
         the step limit (see :mod:`rubsim.simulation.budget`).
     """
     if options.rub and rig.contact is None:
-        raise ValueError(f"rig {rig.name!r} has no [contact]; run with rub off")
+        raise InputError(f"rig {rig.name!r} has no [contact]; run with rub off (--no-rub)")
     check_fits(estimate(rig, options, streamed=out is not None), out, options.record_every)
     phase = phase or (lambda text: None)
     fingerprint = rig_fingerprint(rig)

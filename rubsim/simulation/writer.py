@@ -125,7 +125,23 @@ class FileSink:
         self.segments.append(path)
 
     def finish(self, final: dict, attrs: dict) -> Path:
-        """Join the segments into the target (written whole or not at all); remove them."""
+        """Join the segments into the target (written whole or not at all); remove them.
+
+        Raises
+        ------
+        OSError
+            The target could not be written; the segments are kept and the message says
+            where.
+        """
+        try:
+            self._join(final, attrs)
+        except OSError as err:  # the records stay readable in the segments
+            raise OSError(err.errno, f"{err.strerror or err}; the run's records are kept in "
+                          f"{self.folder}") from None
+        shutil.rmtree(self.folder, ignore_errors=True)
+        return self.target
+
+    def _join(self, final: dict, attrs: dict) -> None:
         import h5netcdf
 
         from rubsim.atomic import atomic_path
@@ -142,8 +158,6 @@ class FileSink:
                 os.fsync(fd)
             finally:
                 os.close(fd)
-        shutil.rmtree(self.folder, ignore_errors=True)
-        return self.target
 
 
 def segment_files(folder: str | Path) -> list[Path]:
