@@ -70,7 +70,11 @@ def rigs() -> None:
 @clean_errors
 def modal(
     rig: RigArg,
-    speed: Annotated[float, typer.Option("--speed", help="Spin speed, rpm.")] = 0.0,
+    speed: Annotated[
+        float | None,
+        typer.Option("--speed", help="Spin speed, rpm (default 0, or required with oil-film "
+                     "bearings)."),
+    ] = None,
     modes: Annotated[int, typer.Option("--modes", help="Number of modes.")] = 12,
     plot: Annotated[
         Path | None,
@@ -80,13 +84,15 @@ def modal(
 ) -> None:
     """Damped natural frequencies, damping, whirl and kind of the lowest modes at one speed."""
     from rubsim.analysis.modal import modal as run_modal
+    from rubsim.analysis.speeds import check_speeds, needs_spin
     from rubsim.config.loader import load_rig
 
-    if speed < 0:
-        raise UsageError("--speed must be >= 0 rpm")
     if modes < 1:
         raise UsageError("--modes must be >= 1")
     the_rig = load_rig(rig)
+    if speed is None and needs_spin(the_rig):
+        raise UsageError(f"--speed: {rig} has oil-film bearings; give the spin speed, rpm (> 0)")
+    speed = float(check_speeds(the_rig, 0.0 if speed is None else speed, "--speed")[0])
     result = run_modal(the_rig, speed * RPM, n_modes=modes)
     data = result.to_dict()
     if plot is not None:
@@ -126,12 +132,15 @@ def campbell(
 ) -> None:
     """Campbell diagram with tracked modes and the critical speeds (1X crossings)."""
     from rubsim.analysis.campbell import campbell as run_campbell
+    from rubsim.analysis.speeds import check_speeds
     from rubsim.config.loader import load_rig
 
     rpm = parse_speeds(speeds)
     if modes < 1:
         raise UsageError("--modes must be >= 1")
-    result = run_campbell(load_rig(rig), rpm * RPM, n_modes=modes)
+    the_rig = load_rig(rig)
+    rpm = check_speeds(the_rig, rpm, "--speeds")
+    result = run_campbell(the_rig, rpm * RPM, n_modes=modes)
     crit = result.critical_speeds()
     if plot is not None:
         from rubsim.plots.linear import plot_campbell
@@ -167,11 +176,12 @@ def bode(
     """Unbalance response (Bode) at a station, horizontal and vertical."""
     import numpy as np
 
+    from rubsim.analysis.speeds import check_speeds
     from rubsim.analysis.unbalance import unbalance_response
     from rubsim.config.loader import load_rig
 
     the_rig = load_rig(rig)
-    rpm = parse_speeds(speeds)
+    rpm = check_speeds(the_rig, parse_speeds(speeds), "--speeds")
     station = _station(the_rig, node)
     if not the_rig.unbalances:
         raise UsageError(f"rig {rig!r} has no [[unbalance]] to respond to")

@@ -26,6 +26,78 @@ def rotor_weight_vector(rig: Rig) -> np.ndarray:
     return -rig.gravity * (rot.M @ e_y)
 
 
+def rigid_lever_arms(rig: Rig) -> np.ndarray:
+    """Lever arm of every node in the free rotor's rigid tilt, m.
+
+    Without supports the rotor (shaft elements and flexible couplings) moves freely in each
+    lateral plane in exactly two ways: a translation and a tilt. Beam elements keep the
+    tilt's straight line (``u = u0 + theta s``, ``s`` growing with z); a coupling's
+    difference springs keep the two flanges' displacement and slope equal, so ``s`` does not
+    grow across a coupling. ``u_i = u0 + theta * s_i`` with ``ry = theta`` (``rx = -theta``
+    in the y plane) is a zero-energy displacement of the rotor's stiffness matrix.
+    """
+    joined_by_coupling = {c.node for c in rig.couplings}
+    z = np.asarray(rig.node_z, float)
+    s = np.zeros(rig.n_nodes)
+    for i in range(rig.n_nodes - 1):
+        step = 0.0 if i in joined_by_coupling else z[i + 1] - z[i]
+        s[i + 1] = s[i] + step
+    return s
+
+
+def _direct_support(model) -> tuple[float, float]:
+    """Smallest direct stiffness (kxx, kyy) of a bearing model over its speeds, N/m."""
+    from rubsim.elements.bearings import ShortJournalBearing
+
+    if isinstance(model, ShortJournalBearing):
+        return np.inf, np.inf  # a loaded oil film is stiff in both directions at any speed
+    if hasattr(model, "speed_range"):
+        K, _ = model.coefficients_many(np.linspace(*model.speed_range, 33))
+    else:
+        K, _ = model.coefficients_many([0.0])
+    return float(K[:, 0, 0].min()), float(K[:, 1, 1].min())
+
+
+def check_supported(rig: Rig) -> None:
+    """Refuse a rotor that its bearings leave a mechanism in x or in y.
+
+    The static lateral stiffness restricted to one direction is singular exactly when the
+    supports with positive direct stiffness in that direction (a bearing, in series with its
+    pedestal if any) do not restrain both rigid motions of the free rotor
+    (:func:`rigid_lever_arms`): that needs at least two of them at different lever arms.
+
+    Raises
+    ------
+    ValueError
+        Naming the direction and the bearings that do support it.
+    """
+    s = rigid_lever_arms(rig)
+    span = max(float(np.ptp(s)), float(np.ptp(rig.node_z)), 1e-12)
+    words = {"x": "horizontally (x)", "y": "vertically (y)"}
+    for j, axis in enumerate("xy"):
+        arms, names = [], []
+        for i, b in enumerate(rig.bearings):
+            k = _direct_support(b.model)[j]
+            if b.pedestal is not None:
+                kp = b.pedestal.kx if axis == "x" else b.pedestal.ky
+                k = k if kp > 0 else 0.0
+            if k > 0:
+                arms.append(s[b.node])
+                names.append(b.name or f"bearing{i + 1}")
+        coeff = f"k{axis}{axis}"
+        if not arms:
+            raise ValueError(
+                f"the rotor is not supported {words[axis]}: no bearing has {coeff} > 0, so the "
+                "static stiffness is singular (the rotor is a mechanism)"
+            )
+        if np.ptp(arms) <= 1e-9 * span:
+            raise ValueError(
+                f"the rotor is not supported {words[axis]}: only {', '.join(names)} "
+                f"({coeff} > 0) hold it, at one axial position of the rigid rotor, so it can "
+                "tilt freely; it needs supports at two axial positions in each direction"
+            )
+
+
 def support_reactions(rig: Rig) -> np.ndarray:
     """Vertical bearing loads under weight with the rotor on rigid pins at the bearings.
 

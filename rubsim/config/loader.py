@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
+from rubsim.config import limits as lim
 from rubsim.config import schema as s
 from rubsim.elements.bearings import ConstantBearing, ShortJournalBearing, TabulatedBearing
 from rubsim.elements.disk import disk_inertia_from_geometry
@@ -27,6 +28,9 @@ from rubsim.model.components import (
 from rubsim.model.rig import BearingSupport, Contact, Damping, Rig, Unbalance
 
 RPM = 2.0 * math.pi / 60.0
+#: Largest rig file read, bytes: a rig file is a page of text; a multi-megabyte one is a
+#: mistake (or an attack) and TOML parsing of it would be slow.
+MAX_RIG_FILE_BYTES = 4 * 1024 * 1024
 #: Tags pydantic puts in error locations of tagged unions (shaft sections); not field names.
 _UNION_TAGS = {"beam", "coupling"}
 
@@ -45,19 +49,40 @@ def builtin_rigs() -> dict[str, str]:
     return out
 
 
+def _parse_toml(text: str, where: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise RigFileError(f"{where}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise RigFileError(f"{where}: not a usable rig file: nested too deeply") from None
+
+
 def _read(source: str | Path) -> tuple[dict, str]:
     src = str(source)
     if src in builtin_rigs():
         text = resources.files("rubsim.rigs").joinpath(f"{src}.toml").read_text()
-        return tomllib.loads(text), f"built-in rig {src!r}"
+        return _parse_toml(text, f"built-in rig {src!r}"), f"built-in rig {src!r}"
     path = Path(src)
     if not path.is_file():
         known = ", ".join(builtin_rigs())
         raise RigFileError(f"{src}: no such file and no built-in rig of that name ({known})")
     try:
-        return tomllib.loads(path.read_text()), str(path)
-    except tomllib.TOMLDecodeError as err:
-        raise RigFileError(f"{path}: not valid TOML: {err}") from None
+        size = path.stat().st_size
+        if size > MAX_RIG_FILE_BYTES:
+            raise RigFileError(
+                f"{path}: {size / 2**20:.1f} MiB is too large for a rig file "
+                f"(at most {MAX_RIG_FILE_BYTES // 2**20} MiB)"
+            )
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_RIG_FILE_BYTES + 1)
+    except OSError as err:
+        raise RigFileError(f"{path}: cannot read: {err.strerror or err}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise RigFileError(f"{path}: not a text (UTF-8) file: byte {err.start}") from None
+    return _parse_toml(text, str(path)), str(path)
 
 
 def _format(err: ValidationError, where: str) -> str:
@@ -76,6 +101,8 @@ def parse_rig(data: dict, where: str = "rig file") -> s.RigFile:
         return s.RigFile.model_validate(data)
     except ValidationError as err:
         raise RigFileError(_format(err, where)) from None
+    except RecursionError:
+        raise RigFileError(f"{where}: not a usable rig file: nested too deeply") from None
 
 
 def load_rig(source: str | Path) -> Rig:
@@ -95,10 +122,21 @@ def load_rig(source: str | Path) -> Rig:
         With a message naming the field and what is wrong.
     """
     data, where = _read(source)
+    return rig_from_data(data, where)
+
+
+def rig_from_data(data: dict, where: str = "rig file") -> Rig:
+    """Validate a parsed rig file (the TOML tables) and build the rig.
+
+    Raises
+    ------
+    RigFileError
+        ``where: field: reason``.
+    """
     spec = parse_rig(data, where)
     try:
         return build_rig(spec)
-    except (ValueError, KeyError) as err:
+    except ValueError as err:
         raise RigFileError(f"{where}: {err}") from None
 
 
@@ -141,6 +179,8 @@ def _disk(d: s.DiskSpec, labels: dict[str, int], spec: s.RigFile) -> Disk:
     if rho is None:
         rho = next(m.rho for m in spec.materials if m.name == d.material)
     m, Id, Ip = disk_inertia_from_geometry(d.outer_diameter, d.inner_diameter, d.thickness, rho)
+    if not lim.MASS.lo <= m <= lim.MASS.hi:
+        raise ValueError(f"its geometry gives a mass of {lim.fmt(m)} kg, outside {lim.MASS.allowed}")
     return Disk(node, m, Id, Ip)
 
 
@@ -174,17 +214,72 @@ def _housing(h: s.HousingSpec, seal_radius: float) -> Housing:
     return Housing(mass, c, k, np.asarray(h.offset, float), seal_radius)
 
 
+def _field(where: str, build, *args):
+    """Call ``build(*args)``; a ValueError it raises is prefixed with the rig-file field."""
+    try:
+        return build(*args)
+    except ValueError as err:
+        raise ValueError(f"{where}: {err}") from None
+
+
+def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
+    if c.rotor_diameter is None:
+        diameters = [e.outer_diameter for e in rig.elements if e.node in (node, node - 1)]
+        if not diameters:
+            raise ValueError(
+                f"contact.node: {rig.node_label(node)} has no shaft element (only a coupling); "
+                "give contact.rotor_diameter"
+            )
+        radius, what = max(diameters) / 2, "shaft radius"
+    else:
+        radius, what = c.rotor_diameter / 2, "rotor radius (rotor_diameter / 2)"
+    if c.clearance >= radius:
+        raise ValueError(
+            f"contact.clearance: {lim.fmt(c.clearance)} m is larger than the {what} "
+            f"({lim.fmt(radius * 1e3)} mm); bare numbers are SI metres: write "
+            f"\"{lim.fmt(c.clearance)} um\"?"
+        )
+    return Contact(
+        node=node,
+        kind=c.kind,
+        clearance=c.clearance,
+        stiffness=c.stiffness,
+        friction=c.friction,
+        direction=c.direction,
+        arc=(c.arc[0], c.arc[1]),
+        damping=c.damping,
+        rotor_radius=radius,
+        regularisation_velocity=c.regularisation_velocity,
+    )
+
+
 def build_rig(spec: s.RigFile) -> Rig:
-    """Turn a validated rig file into a :class:`Rig` (SI, 0-based nodes)."""
-    from rubsim.analysis.static import support_reactions
+    """Turn a validated rig file into a :class:`Rig` (SI, 0-based nodes).
+
+    Raises
+    ------
+    ValueError
+        Starting with the rig-file field at fault (``bearings.2.node: ...``).
+    """
+    from rubsim.analysis.static import check_supported, support_reactions
 
     labels = {k: v - 1 for k, v in spec.labels.items()}
     elements, couplings, z = _shaft(spec)
-    disks = tuple(_disk(d, labels, spec) for d in spec.disks)
+    if z[-1] > lim.LENGTH.hi:
+        raise ValueError(
+            f"shaft: the sections add up to {lim.fmt(z[-1])} m, longer than "
+            f"{lim.fmt(lim.LENGTH.hi)} m"
+        )
+    disks = tuple(
+        _field(f"disks.{i + 1}", _disk, d, labels, spec) for i, d in enumerate(spec.disks)
+    )
     pedestal = lambda p: None if p is None else Pedestal(p.mass, p.kx, p.ky, p.cx, p.cy)
     nodes = [_node(b.node, labels) for b in spec.bearings]
-    if len(set(nodes)) != len(nodes):
-        raise ValueError("two bearings on the same node")
+    for i, n in enumerate(nodes):
+        if n in nodes[:i]:
+            raise ValueError(
+                f"bearings.{i + 1}.node: on the same node as bearings.{nodes.index(n) + 1}"
+            )
     rigid = tuple(
         BearingSupport(n, ConstantBearing(1.0, 0, 0, 1.0), None, b.name)
         for n, b in zip(nodes, spec.bearings)
@@ -202,41 +297,34 @@ def build_rig(spec: s.RigFile) -> Rig:
         description=spec.rig.description,
         notes=dict(spec.notes),
     )
-    needs_load = [b.type == "short_journal" for b in spec.bearings]
+    if len(nodes) < 2:
+        raise ValueError(
+            f"bearings: {len(nodes)} given; the rotor needs at least two bearings to stand on"
+        )
+    needs_load = [b.type == "short_journal" and b.load == "auto" for b in spec.bearings]
     loads = support_reactions(rig) if any(needs_load) else np.zeros(len(nodes))
     bearings = []
     for i, (n, b) in enumerate(zip(nodes, spec.bearings)):
         load = loads[i] if b.load == "auto" else b.load
-        if b.type == "short_journal" and load <= 0:
+        if b.type == "short_journal" and not load > 0:
             raise ValueError(
-                f"bearings.{i + 1}: static load {load:.1f} N is not positive (the rotor lifts "
-                "off this bearing); give load explicitly"
+                f"bearings.{i + 1}.load: the static load from the weight is {load:.1f} N, not "
+                "positive (the rotor lifts off this bearing, or gravity is 0); give load "
+                "explicitly"
             )
         name = b.name or f"bearing{i + 1}"
-        bearings.append(BearingSupport(n, _bearing_model(b, load), pedestal(b.pedestal), name))
+        model = _field(f"bearings.{i + 1}", _bearing_model, b, load)
+        bearings.append(BearingSupport(n, model, pedestal(b.pedestal), name))
+    rig = rig.replace(bearings=tuple(bearings))
+    check_supported(rig)
     contact = housing = None
     if spec.contact is not None:
-        c = spec.contact
-        node = _node(c.node, labels)
-        radius = (c.rotor_diameter or rig.shaft_diameter_at(node)) / 2
-        contact = Contact(
-            node=node,
-            kind=c.kind,
-            clearance=c.clearance,
-            stiffness=c.stiffness,
-            friction=c.friction,
-            direction=c.direction,
-            arc=(c.arc[0], c.arc[1]),
-            damping=c.damping,
-            rotor_radius=radius,
-            regularisation_velocity=c.regularisation_velocity,
-        )
+        contact = _contact(spec.contact, _node(spec.contact.node, labels), rig)
     if spec.housing is not None:
         seal = contact.rotor_radius + contact.clearance if contact else 0.0
-        housing = _housing(spec.housing, seal)
+        housing = _field("housing", _housing, spec.housing, seal)
     d = spec.damping
     return rig.replace(
-        bearings=tuple(bearings),
         housing=housing,
         contact=contact,
         unbalances=tuple(

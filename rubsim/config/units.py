@@ -26,6 +26,7 @@ _UNITS: dict[str, tuple[str, float]] = {
     "MPa": ("pressure", 1e6),
     "GPa": ("pressure", 1e9),
     "kg/m^3": ("density", 1.0),
+    "g/cm^3": ("density", 1e3),
     "N": ("force", 1.0),
     "kN": ("force", 1e3),
     "N/m": ("stiffness", 1.0),

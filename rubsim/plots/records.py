@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.signal import detrend
 
 from rubsim.signal.orders import fit_orders, fundamental_order
-from rubsim.simulation.options import default_settle
+from rubsim.simulation.options import check_settle, default_settle
 from rubsim.simulation.results import SimulationResult
 
 M_TO_UM = 1e6
@@ -43,11 +43,12 @@ def resolve_settle(result: SimulationResult, settle: float | None) -> float:
         Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
         1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
     """
+    t = result.time
     if settle is not None:
-        return float(settle)
+        # the same rule as RunOptions.settle: finite, >= 0 and shorter than the record
+        return check_settle(settle, float(t[-1] - t[0]))
     if result.options.get("settle") is not None:
         return float(result.options["settle"])
-    t = result.time
     return default_settle(float(t[-1] - t[0]))
 
 

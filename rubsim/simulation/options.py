@@ -6,12 +6,36 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from rubsim.config import limits as lim
+
 RPM = 2.0 * math.pi / 60.0
 
 #: Statistics skip this much of the start of a run unless told otherwise, s (or a fifth of a
 #: shorter run).
 DEFAULT_SETTLE_S = 1.0
 DEFAULT_SETTLE_FRACTION = 0.2
+
+
+def _check_speed(rpm: float, name: str) -> None:
+    lim.SPEED_RPM.check(rpm, name)
+    if rpm <= 0:
+        raise ValueError(f"{name}: must be > 0 rpm")
+
+
+def check_settle(settle: float, duration: float) -> float:
+    """The one rule for a settle time (simulate, report): finite, >= 0, shorter than the run.
+
+    Raises
+    ------
+    ValueError
+        ``settle: ...``.
+    """
+    lim.SETTLE.check(settle, "settle")
+    if not settle < duration:
+        raise ValueError(
+            f"settle: {settle:g} s must be shorter than the duration of the run ({duration:g} s)"
+        )
+    return float(settle)
 
 
 def default_settle(duration: float) -> float:
@@ -71,37 +95,42 @@ class RunOptions:
     settle: float | None = None
 
     def __post_init__(self) -> None:
-        checks = [
-            (self.duration > 0, "duration", "must be > 0 s"),
-            (self.dt > 0, "dt", "must be > 0 s"),
-            (self.dt < self.duration, "dt", "must be shorter than the duration"),
-            (self.record_every >= 1, "record_every", "must be >= 1"),
-            (self.contact_scheme in ("implicit", "explicit"), "contact_scheme",
-             "must be 'implicit' or 'explicit'"),
-            (self.motor in ("balance", "pi", "none"), "motor", "must be balance, pi or none"),
-            (self.initial in ("steady", "rest"), "initial", "must be 'steady' or 'rest'"),
-            (self.motor_bandwidth_hz > 0, "motor_bandwidth_hz", "must be > 0 Hz"),
-            (self.settle is None or 0 <= self.settle < self.duration, "settle",
-             "must be >= 0 s and shorter than the duration"),
-            ((self.speed_rpm is None) != (self.profile is None), "speed",
-             "give either a constant speed or a speed profile"),
-        ]
-        for value in (self.clearance, self.contact_stiffness):
-            checks.append((value is None or value > 0, "contact override", "must be > 0"))
-        checks.append((self.friction is None or self.friction >= 0, "friction", "must be >= 0"))
-        for ok, name, why in checks:
-            if not ok:
-                raise ValueError(f"{name}: {why}")
-        if self.speed_rpm is not None and self.speed_rpm <= 0:
-            raise ValueError("speed: must be > 0 rpm")
+        # Every number finite and in its plausible range (rubsim.config.limits), then the
+        # rules between them; each message starts with the option's name.
+        lim.DURATION.check(self.duration, "duration")
+        lim.DT.check(self.dt, "dt")
+        if self.dt >= self.duration:
+            raise ValueError("dt: must be shorter than the duration")
+        if isinstance(self.record_every, bool) or not isinstance(self.record_every, int):
+            raise ValueError(f"record_every: expected a whole number, got {self.record_every!r}")
+        if self.record_every < 1:
+            raise ValueError("record_every: must be >= 1")
+        for name, allowed in (("contact_scheme", ("implicit", "explicit")),
+                              ("motor", ("balance", "pi", "none")),
+                              ("initial", ("steady", "rest"))):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name}: must be one of {', '.join(allowed)}")
+        lim.BANDWIDTH_HZ.check(self.motor_bandwidth_hz, "motor_bandwidth_hz")
+        if self.settle is not None:
+            check_settle(self.settle, self.duration)
+        if (self.speed_rpm is None) == (self.profile is None):
+            raise ValueError("speed: give either a constant speed or a speed profile")
+        for name, limit in (("clearance", lim.CLEARANCE), ("contact_stiffness", lim.STIFFNESS),
+                            ("friction", lim.FRICTION)):
+            if getattr(self, name) is not None:
+                limit.check(getattr(self, name), name)
+        if self.speed_rpm is not None:
+            _check_speed(self.speed_rpm, "speed")
         if self.profile is not None:
             times, speeds = self.profile
             if len(times) != len(speeds) or len(times) < 2:
                 raise ValueError("profile: needs at least two (time, rpm) rows")
+            for t in times:
+                lim.SETTLE.check(t, "profile: a time")
+            for v in speeds:
+                _check_speed(v, "profile: a speed")
             if any(b <= a for a, b in zip(times, times[1:])):
                 raise ValueError("profile: times must be strictly increasing")
-            if min(speeds) <= 0:
-                raise ValueError("profile: speeds must be > 0 rpm")
 
     @property
     def settle_s(self) -> float:

@@ -42,13 +42,13 @@ def _mutate(path: str, value):
 _DELETE = object()
 
 CASES = [
-    ("shaft.0.length", -1.0, "shaft.1.length", "greater than 0"),
+    ("shaft.0.length", -1.0, "shaft.1.length", "must be greater than 0"),
     ("shaft.0.outer_diameter", "50 kg", "shaft.1.outer_diameter", "is a mass"),
     ("shaft.0.inner_diameter", "60 mm", "shaft.1", "inner_diameter must be smaller"),
     ("shaft.0.material", "unobtainium", "", "not in materials"),
     ("materials.0.rho", 0, "materials.1.rho", "greater than 0"),
     ("materials.0.G", "50 GPa", "materials.1", "Poisson"),
-    ("disks.0.node", 42, "", "disks[1].node = 42"),
+    ("disks.0.node", 42, "", "disks.1.node = 42"),
     ("disks.0.node", "nowhere", "", "not a label"),
     ("disks.1.thickness", _DELETE, "disks.2", "needs outer_diameter and thickness"),
     ("bearings.0.kxx", "1 MPa", "bearings.1.kxx", "is a pressure"),

@@ -59,7 +59,8 @@ def test_coupling_in_a_rig_file():
              "lateral_stiffness": "2 MN/m", "bending_stiffness": "3000 N*m/rad"},
             {"length": 1.0, "outer_diameter": 0.05, "material": "steel", "elements": 4},
         ],
-        "disks": [{"node": 1, "mass": 10.0, "Id": 0.05, "Ip": 0.2}],
+        "disks": [{"node": 1, "kind": "drive", "mass": 10.0, "Id": 0.05, "Ip": 0.2}],
+        "bearings": [{"node": n, "type": "constant", "kxx": 1e6, "kyy": 1e6} for n in (2, 6)],
     }
     rig = build_rig(parse_rig(data))
     assert rig.n_nodes == 6 and len(rig.couplings) == 1 and len(rig.elements) == 4
