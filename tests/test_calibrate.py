@@ -38,9 +38,9 @@ def torsion_rig(ip1: float = 0.05, ip3: float = 0.02) -> dict:
         ],
         "labels": {"d1": 1, "d2": 4, "d3": 8},
         "disks": [
-            {"node": "d1", "mass": 4.0, "Id": 0.01, "Ip": ip1},
-            {"node": "d2", "mass": 4.0, "Id": 0.01, "Ip": 0.03},
-            {"node": "d3", "mass": 4.0, "Id": 0.01, "Ip": ip3},
+            {"node": "d1", "kind": "drive", "mass": 4.0, "Id": 0.01, "Ip": ip1},
+            {"node": "d2", "kind": "drive", "mass": 4.0, "Id": 0.01, "Ip": 0.03},
+            {"node": "d3", "kind": "drive", "mass": 4.0, "Id": 0.01, "Ip": ip3},
         ],
         "bearings": [
             {"node": 2, "type": "constant", "kxx": "50 MN/m", "kyy": "50 MN/m"},

@@ -100,8 +100,9 @@ ELEMENTS = (1, 1000)
 # --- materials --------------------------------------------------------------------------------
 #: Density: 100 (foams, light polymers) .. 30000 kg/m^3 (osmium is 22600).
 DENSITY = Limit("density", 100.0, 3e4, "kg/m^3", "g/cm^3")
-#: Young's and shear moduli: 0.1 MPa (soft elastomer) .. 2000 GPa (diamond is 1200 GPa).
-MODULUS = Limit("elastic modulus", 1e5, 2e12, "Pa", "GPa")
+#: Young's and shear moduli: 0.1 MPa (soft elastomer) .. 1e15 Pa (diamond is 1.2e12 Pa; the
+#: top admits the modelling device of a nearly rigid shaft, 1000 times steel).
+MODULUS = Limit("elastic modulus", 1e5, 1e15, "Pa", "GPa")
 #: Poisson's ratio implied by E and G, nu = E / (2 G) - 1: the isotropic range (-1, 0.5).
 POISSON = (-1.0, 0.5)
 #: Timoshenko shear coefficient.

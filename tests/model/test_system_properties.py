@@ -16,6 +16,12 @@ from rubsim.assembly import assemble, gravity_vector
 from rubsim.config.loader import build_rig, parse_rig
 
 
+def _inertias(draw) -> dict:
+    """Id and Ip of a rigid disk: Ip <= 2 Id (the rig file refuses more)."""
+    i_d = draw(st.floats(1e-4, 1.0))
+    return {"Id": i_d, "Ip": draw(st.floats(5e-5, 1.0)) * 2.0 * i_d}
+
+
 @st.composite
 def rigs(draw):
     sections = [
@@ -58,8 +64,7 @@ def rigs(draw):
         {
             "node": draw(st.integers(1, n_nodes)),
             "mass": draw(st.floats(0.1, 100.0)),
-            "Id": draw(st.floats(1e-4, 1.0)),
-            "Ip": draw(st.floats(1e-4, 2.0)),
+            **_inertias(draw),
         }
         for _ in range(draw(st.integers(0, 3)))
     ]
