@@ -276,6 +276,7 @@ def simulate(
         contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
     )
     the_rig = load_rig(rig)
+    options.check_rig(the_rig)
     previous = None
     if continue_from is not None:
         from rubsim.simulation.results import SimulationResult

@@ -53,7 +53,7 @@ def _q(dimension: str | None, limit: lim.Limit):
         if raw is None:
             return raw
         if isinstance(raw, bool):
-            raise ValueError(f"expected a {limit.what}, got a boolean")
+            raise ValueError(f"expected a {limit.what}, got a boolean")  # noqa: TRY004 (pydantic)
         if dimension is None:
             if isinstance(raw, str) and not _is_bare(raw):
                 raise ValueError(f"expected a plain number ({limit.what}), got {raw!r}")
@@ -72,7 +72,7 @@ def _q(dimension: str | None, limit: lim.Limit):
 
 def _node_ref(raw):
     if isinstance(raw, bool) or not isinstance(raw, (int, str)):
-        raise ValueError(f"expected a node number (1, 2, ...) or a label, got {raw!r}")
+        raise ValueError(f"expected a node number (1, 2, ...) or a label, got {raw!r}")  # noqa: TRY004
     return raw
 
 

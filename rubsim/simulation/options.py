@@ -102,7 +102,9 @@ class RunOptions:
         if self.dt >= self.duration:
             raise ValueError("dt: must be shorter than the duration")
         if isinstance(self.record_every, bool) or not isinstance(self.record_every, int):
-            raise ValueError(f"record_every: expected a whole number, got {self.record_every!r}")
+            raise ValueError(  # noqa: TRY004 (the options raise ValueError("field: reason"))
+                f"record_every: expected a whole number, got {self.record_every!r}"
+            )
         if self.record_every < 1:
             raise ValueError("record_every: must be >= 1")
         for name, allowed in (("contact_scheme", ("implicit", "explicit")),
@@ -131,6 +133,22 @@ class RunOptions:
                 _check_speed(v, "profile: a speed")
             if any(b <= a for a, b in zip(times, times[1:])):
                 raise ValueError("profile: times must be strictly increasing")
+
+    def check_rig(self, rig) -> None:
+        """The rules between these options and a rig: a clearance override must be smaller
+        than the rotor radius at the contact (as the rig file's clearance).
+
+        Raises
+        ------
+        ValueError
+            ``clearance: ...``.
+        """
+        contact = getattr(rig, "contact", None)
+        if None not in (self.clearance, contact) and self.clearance >= contact.rotor_radius:
+            raise ValueError(
+                f"clearance: {lim.fmt(self.clearance)} m is larger than the rotor radius at "
+                f"the contact ({lim.fmt(contact.rotor_radius * 1e3)} mm)"
+            )
 
     @property
     def settle_s(self) -> float:

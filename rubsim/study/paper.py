@@ -57,8 +57,16 @@ class StudyOptions:
     contact_scheme: str = "implicit"
 
     def __post_init__(self) -> None:
-        if self.duration <= self.settle:
-            raise ValueError(f"duration {self.duration} s must exceed settle {self.settle} s")
+        from rubsim.config import limits as lim
+        from rubsim.simulation.options import check_settle
+
+        lim.DURATION.check(self.duration, "duration")
+        lim.DT.check(self.dt, "dt")
+        check_settle(self.settle, self.duration)
+        for rpm in self.speeds_rpm:
+            lim.SPEED_RPM.check(rpm, "speeds_rpm")
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int):
+            raise ValueError(f"workers: expected a whole number, got {self.workers!r}")  # noqa: TRY004
         if self.workers < 1:
             raise ValueError("workers must be >= 1")
         if self.contact_scheme not in ("implicit", "explicit"):

@@ -154,7 +154,7 @@ def test_cli_process_on_a_deeply_nested_rig_file(tmp_path):
                                              "clearance = " + "[" * 5000 + "]" * 5000))
     proc = subprocess.run(
         [sys.executable, "-m", "rubsim", "modal", str(path), "--speed", "500", "--modes", "2"],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True, text=True, timeout=120, check=False,
         env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])},
     )
     _assert_exit_0_or_one_error_line(proc.returncode, proc.stderr)

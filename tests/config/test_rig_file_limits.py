@@ -386,3 +386,13 @@ def test_run_options_refuse_non_finite_and_absurd(kwargs, field):
 
 def test_units_table_reads_density_in_g_per_cm3():
     assert parse_quantity("7.85 g/cm^3", "density") == pytest.approx(7850.0)
+
+
+def test_docs_list_every_range():
+    """docs/rig_file.md shows each range of rubsim.config.limits as the messages print it."""
+    from pathlib import Path
+
+    doc = (Path(__file__).parents[2] / "docs" / "rig_file.md").read_text()
+    for name, limit in vars(lim).items():
+        if isinstance(limit, lim.Limit):
+            assert limit.allowed in doc, (name, limit.allowed)
