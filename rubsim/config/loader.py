@@ -253,6 +253,28 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
     )
 
 
+def _check_massive_nodes(n_nodes: int, elements: list[ShaftElement], disks: tuple) -> None:
+    """A node joined only by couplings (massless springs) gets its mass from its disks: it
+    needs m, Id and Ip > 0 there, or the mass matrix is singular (massless DOF)."""
+    on_shaft = {e.node for e in elements} | {e.node + 1 for e in elements}
+    for node in range(n_nodes):
+        if node in on_shaft:
+            continue
+        here = [(i, d) for i, d in enumerate(disks) if d.node == node]
+        if not here:
+            raise ValueError(
+                f"shaft: node {node + 1} is joined only by couplings and carries no disk, so "
+                "its DOF would have no mass; put a disk (e.g. the motor's inertia) there"
+            )
+        for what in ("mass", "Id", "Ip"):
+            if sum(getattr(d, what) for _, d in here) <= 0:
+                i = here[0][0]
+                raise ValueError(
+                    f"disks.{i + 1}.{what}: node {node + 1} is joined only by couplings, so its "
+                    f"disk must give it a positive {what} (else that DOF has no mass)"
+                )
+
+
 def build_rig(spec: s.RigFile) -> Rig:
     """Turn a validated rig file into a :class:`Rig` (SI, 0-based nodes).
 
@@ -273,6 +295,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     disks = tuple(
         _field(f"disks.{i + 1}", _disk, d, labels, spec) for i, d in enumerate(spec.disks)
     )
+    _check_massive_nodes(len(z), elements, disks)
     pedestal = lambda p: None if p is None else Pedestal(p.mass, p.kx, p.ky, p.cx, p.cy)
     nodes = [_node(b.node, labels) for b in spec.bearings]
     for i, n in enumerate(nodes):

@@ -396,3 +396,17 @@ def test_docs_list_every_range():
     for name, limit in vars(lim).items():
         if isinstance(limit, lim.Limit):
             assert limit.allowed in doc, (name, limit.allowed)
+
+
+@pytest.mark.parametrize("field", ["Id", "Ip"])
+def test_coupling_only_node_needs_its_disk_inertia(field):
+    """modarot's motor node is joined only by the coupling: Id = 0 or Ip = 0 there would
+    leave a massless DOF (a singular mass matrix) and is refused naming the disk field."""
+    data = _base("modarot")
+    data["disks"][0][field] = 0.0
+    with pytest.raises(RigFileError, match=rf"disks\.1\.{field}: node 1 is joined only by"):
+        _load(data)
+    data = _base("modarot")
+    del data["disks"][0]
+    with pytest.raises(RigFileError, match=r"shaft: node 1 is joined only by couplings"):
+        _load(data)
