@@ -89,8 +89,9 @@ BORE = Limit("bore diameter", 0.0, 10.0, "m", "mm")
 THICKNESS = Limit("thickness", 1e-5, 10.0, "m", "mm")
 #: Housing offset components (seal centre from the housing's centre of mass): |x| <= 10 m.
 OFFSET = Limit("offset", -10.0, 10.0, "m", "mm")
-#: Rub (seal) clearance: 1 nm .. 100 mm; also smaller than the rotor radius at the seal.
-CLEARANCE = Limit("clearance", 1e-9, 0.1, "m", "um")
+#: Rub (seal) clearance: |c| <= 100 mm; 0 or negative is a preload (the seal interferes with
+#: the rotor at rest, docs/seal.md); also |c| smaller than the rotor radius at the seal.
+CLEARANCE = Limit("clearance", -0.1, 0.1, "m", "um")
 #: Oil-film bearing radial clearance: 0.1 µm .. 10 mm; also under a tenth of the journal
 #: radius (short-bearing theory assumes c << R; real bearings have c/R of about 1e-3).
 BEARING_CLEARANCE = Limit("bearing clearance", 1e-7, 1e-2, "m", "um")

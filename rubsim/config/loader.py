@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -37,6 +38,10 @@ _UNION_TAGS = {"beam", "coupling"}
 
 class RigFileError(ValueError):
     """A rig file that cannot be used; the message names the field and the reason."""
+
+
+class PreloadWarning(UserWarning):
+    """A contact clearance of zero or less: the seal is preloaded against the rotor."""
 
 
 def builtin_rigs() -> dict[str, str]:
@@ -233,11 +238,23 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
         radius, what = max(diameters) / 2, "shaft radius"
     else:
         radius, what = c.rotor_diameter / 2, "rotor radius (rotor_diameter / 2)"
-    if c.clearance >= radius:
+    if abs(c.clearance) >= radius:
         raise ValueError(
             f"contact.clearance: {lim.fmt(c.clearance)} m is larger than the {what} "
             f"({lim.fmt(radius * 1e3)} mm); bare numbers are SI metres: write "
             f"\"{lim.fmt(c.clearance)} um\"?"
+        )
+    if c.clearance <= 0:
+        what = (
+            f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "
+            "(contact from t = 0)" if c.clearance < 0 else
+            "touches the rotor at rest with no force (interference 0 µm)"
+        )
+        warnings.warn(
+            f"contact.clearance = {c.clearance * 1e6:.4g} µm is a preload: with the seal "
+            f"centred on the rotor (reference 'static', offset 0) it {what}",
+            PreloadWarning,
+            stacklevel=4,
         )
     return Contact(
         node=node,
@@ -250,6 +267,8 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
         damping=c.damping,
         rotor_radius=radius,
         regularisation_velocity=c.regularisation_velocity,
+        reference=c.reference,
+        offset=(c.offset[0], c.offset[1]),
     )
 
 
@@ -354,4 +373,5 @@ def build_rig(spec: s.RigFile) -> Rig:
             Unbalance(_node(u.node, labels), u.me, u.phase) for u in spec.unbalance
         ),
         damping=Damping(d.rayleigh_mass, d.rayleigh_stiffness, d.internal),
+        static_state=spec.static.state,
     )

@@ -343,6 +343,15 @@ class HousingSpec(_Strict):
 
 
 class ContactSpec(_Strict):
+    """The rub contact: seal geometry, placement and law.
+
+    The seal centre sits at ``offset`` (x, y) from ``reference``, both taken at static
+    equilibrium (see docs/seal.md): ``"static"``, the rotor's static position at the seal
+    node (the default: the gap is ``clearance`` in every direction at rest), or
+    ``"bearing_line"``, the straight line through the bearing centres. A clearance <= 0 is a
+    preload (the seal interferes with the rotor at rest).
+    """
+
     node: NodeRef
     kind: Literal["point", "arc", "annular"] = "point"
     clearance: Clearance
@@ -353,6 +362,8 @@ class ContactSpec(_Strict):
     damping: Damping = 0.0
     rotor_diameter: Diameter | None = None
     regularisation_velocity: Velocity = 1e-3
+    reference: Literal["static", "bearing_line"] = "static"
+    offset: Annotated[list[Offset], Field(min_length=2, max_length=2)] = [0.0, 0.0]
 
     @model_validator(mode="after")
     def _arc(self):
@@ -365,6 +376,17 @@ class ContactSpec(_Strict):
                 "negative width would switch the rub off)"
             )
         return self
+
+
+class StaticSpec(_Strict):
+    """How the rotor carries its weight (the static state the dynamics start from).
+
+    ``"film_equilibrium"``: each journal sits at its oil-film equilibrium and the weight is
+    carried by the static bearing reactions; ``"linearised"``: the seed paper's eq. 25, the
+    weight on the linearised film coefficients, ``x_s = K(Omega)^-1 W``.
+    """
+
+    state: Literal["film_equilibrium", "linearised"] = "film_equilibrium"
 
 
 class UnbalanceSpec(_Strict):
@@ -392,6 +414,7 @@ class RigFile(_Strict):
     contact: ContactSpec | None = None
     unbalance: list[UnbalanceSpec] = []
     damping: DampingSpec = DampingSpec()
+    static: StaticSpec = StaticSpec()
     gravity: Gravity = 9.81
     notes: dict[str, str] = {}
 

@@ -77,6 +77,11 @@ class RunOptions:
     settle : float or None
         Seconds skipped by the summary statistics; None: 1 s, or a fifth of a run shorter
         than 5 s.
+    static_state : {"film_equilibrium", "linearised"} or None
+        Override of the rig's static state (``[static] state``): the journals at their film
+        equilibrium with the weight on the static reactions, or the seed paper's eq. 25
+        (weight on the linearised films, ``x_s = K(Omega)^-1 W``). The run starts from it and
+        places the seal in it.
     """
 
     duration: float
@@ -93,6 +98,7 @@ class RunOptions:
     contact_stiffness: float | None = None
     friction: float | None = None
     settle: float | None = None
+    static_state: Literal["film_equilibrium", "linearised"] | None = None
 
     def __post_init__(self) -> None:
         # Every number finite and in its plausible range (rubsim.config.limits), then the
@@ -109,9 +115,11 @@ class RunOptions:
             raise ValueError("record_every: must be >= 1")
         for name, allowed in (("contact_scheme", ("implicit", "explicit")),
                               ("motor", ("balance", "pi", "none")),
-                              ("initial", ("steady", "rest"))):
+                              ("initial", ("steady", "rest")),
+                              ("static_state", (None, "film_equilibrium", "linearised"))):
             if getattr(self, name) not in allowed:
-                raise ValueError(f"{name}: must be one of {', '.join(allowed)}")
+                names = [repr(a) for a in allowed if a is not None]
+                raise ValueError(f"{name}: must be {', '.join(names[:-1])} or {names[-1]}")
         lim.BANDWIDTH_HZ.check(self.motor_bandwidth_hz, "motor_bandwidth_hz")
         if self.settle is not None:
             check_settle(self.settle, self.duration)
@@ -135,8 +143,8 @@ class RunOptions:
                 raise ValueError("profile: times must be strictly increasing")
 
     def check_rig(self, rig) -> None:
-        """The rules between these options and a rig: a clearance override must be smaller
-        than the rotor radius at the contact (as the rig file's clearance).
+        """The rules between these options and a rig: a clearance override (or a preload's
+        interference) must be smaller than the rotor radius at the contact, as in a rig file.
 
         Raises
         ------
@@ -144,7 +152,7 @@ class RunOptions:
             ``clearance: ...``.
         """
         contact = getattr(rig, "contact", None)
-        if None not in (self.clearance, contact) and self.clearance >= contact.rotor_radius:
+        if None not in (self.clearance, contact) and abs(self.clearance) >= contact.rotor_radius:
             raise ValueError(
                 f"clearance: {lim.fmt(self.clearance)} m is larger than the rotor radius at "
                 f"the contact ({lim.fmt(contact.rotor_radius * 1e3)} mm)"
