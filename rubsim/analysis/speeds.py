@@ -16,7 +16,8 @@ def needs_spin(rig: Rig) -> bool:
 
 
 def check_speeds(rig: Rig, speeds_rpm: ArrayLike, name: str = "--speed") -> np.ndarray:
-    """Speeds in rpm, finite and plausible; > 0 when the rig has oil-film bearings.
+    """Speeds in rpm, finite and plausible, 0 or at least ``MIN_SPIN_RPM``; > 0 when the rig
+    has oil-film bearings.
 
     Parameters
     ----------
@@ -43,5 +44,11 @@ def check_speeds(rig: Rig, speeds_rpm: ArrayLike, name: str = "--speed") -> np.n
         raise ValueError(
             f"{name}: {lim.fmt(float(rpm.min()))} rpm, but {rig.name} has oil-film bearings, "
             "whose coefficients need the journal to turn; give speeds > 0 rpm"
+        )
+    crawling = rpm[(rpm > 0) & (rpm < lim.MIN_SPIN_RPM)]
+    if crawling.size:
+        raise ValueError(
+            f"{name}: {lim.fmt(float(crawling[0]))} rpm is neither at rest (0) nor turning "
+            f"(at least {lim.fmt(lim.MIN_SPIN_RPM)} rpm)"
         )
     return rpm

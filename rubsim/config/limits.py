@@ -166,6 +166,9 @@ GRAVITY = Limit("gravity", 0.0, 1000.0, "m/s^2")
 # --- speeds and time --------------------------------------------------------------------------
 #: Spin speeds in rpm (bearing tables, runs, analyses): 0 .. 1e6 rpm.
 SPEED_RPM = Limit("speed", 0.0, 1e6, "rpm")
+#: A turning rotor turns at least this fast, rpm (below it an oil film's eccentricity rounds
+#: to 1); a speed is 0 (at rest, where allowed) or at least this.
+MIN_SPIN_RPM = 1e-3
 #: Simulated time: 1 µs .. 1e6 s.
 DURATION = Limit("duration", 1e-6, 1e6, "s")
 #: Time step: 1 ns .. 0.1 s.

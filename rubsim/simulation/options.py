@@ -18,8 +18,8 @@ DEFAULT_SETTLE_FRACTION = 0.2
 
 def _check_speed(rpm: float, name: str) -> None:
     lim.SPEED_RPM.check(rpm, name)
-    if rpm <= 0:
-        raise ValueError(f"{name}: must be > 0 rpm")
+    if rpm < lim.MIN_SPIN_RPM:
+        raise ValueError(f"{name}: must be at least {lim.fmt(lim.MIN_SPIN_RPM)} rpm, got {rpm:g}")
 
 
 def check_settle(settle: float, duration: float) -> float:
