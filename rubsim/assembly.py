@@ -122,8 +122,12 @@ def bearing_coupling(rig: Rig, speed: float) -> tuple[sp.csr_array, sp.csr_array
     n = dofs.size
     rows, cols, kv, cv = [], [], [], []
     p = 0
-    for b in rig.bearings:
-        Kb, Cb = b.model.coefficients(speed)
+    for i, b in enumerate(rig.bearings):
+        try:
+            Kb, Cb = b.model.coefficients(speed)
+        except ValueError as err:  # name the bearing and the speed in the one-line error
+            name = b.name or f"bearing{i + 1}"
+            raise ValueError(f"{name} at {speed * 30 / np.pi:.6g} rpm: {err}") from None
         j = [dofs.rotor(b.node, "x"), dofs.rotor(b.node, "y")]
         pairs = [(j, j, 1.0)]
         if b.pedestal is not None:

@@ -410,3 +410,18 @@ def test_coupling_only_node_needs_its_disk_inertia(field):
     del data["disks"][0]
     with pytest.raises(RigFileError, match=r"shaft: node 1 is joined only by couplings"):
         _load(data)
+
+
+def test_bearing_model_errors_name_the_bearing_and_speed():
+    """A bearing model that cannot give coefficients at a speed: the message says which."""
+
+    class Refusing(ConstantBearing):
+        def coefficients(self, speed):
+            raise ValueError("eccentricity ratios must lie in the open interval (0, 1)")
+
+    rig = load_rig("friswell_5_9_1")
+    b = rig.bearings[1]
+    bad = rig.replace(bearings=(rig.bearings[0], b.__class__(b.node, Refusing(1, 0, 0, 1),
+                                                              None, "bearing2")))
+    with pytest.raises(ValueError, match=r"^bearing2 at 600 rpm: eccentricity"):
+        assemble(bad, 600 * 2 * math.pi / 60)
