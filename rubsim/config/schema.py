@@ -52,16 +52,14 @@ def _q(dimension: str | None, limit: lim.Limit):
     def parse(raw):
         if raw is None:
             return raw
+        # pydantic turns ValueError (not TypeError) into a field error
         if isinstance(raw, bool):
-            raise ValueError(f"expected a {limit.what}, got a boolean")  # noqa: TRY004 (pydantic)
-        if dimension is None:
-            if isinstance(raw, str) and not _is_bare(raw):
-                raise ValueError(f"expected a plain number ({limit.what}), got {raw!r}")
-            value = parse_quantity(raw, "number") if isinstance(raw, (int, float, str)) else raw
-        elif isinstance(raw, (int, float, str)):
-            value = parse_quantity(raw, dimension)
-        else:
+            raise ValueError(f"expected a {limit.what}, got a boolean")  # noqa: TRY004
+        if not isinstance(raw, (int, float, str)):
             raise ValueError(f"expected a {limit.what}, got {type(raw).__name__} {raw!r}")
+        if dimension is None and not _is_bare(raw):
+            raise ValueError(f"expected a plain number ({limit.what}), got {raw!r}")
+        value = parse_quantity(raw, dimension or "number")
         why = limit.problem(value)
         if why is not None:
             raise ValueError(why + _suggestion(raw, value, limit))
