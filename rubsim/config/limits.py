@@ -114,8 +114,11 @@ SHEAR_COEFFICIENT = Limit("shear coefficient", 1e-3, 1.0)
 MASS = Limit("mass", 1e-6, 1e6, "kg")
 #: Disk moments of inertia: 0 .. 1e7 kg m^2 (a 100 t generator rotor: about 4e4).
 INERTIA = Limit("moment of inertia", 0.0, 1e7, "kg m^2")
+#: Smallest moment of inertia that carries a rotational DOF on its own (the housing's, a
+#: node joined only by couplings), kg m^2.
+MIN_DOF_INERTIA = 1e-9
 #: Housing moments of inertia (must be > 0: the housing's 6 DOF are all dynamic).
-HOUSING_INERTIA = Limit("moment of inertia", 1e-9, 1e7, "kg m^2")
+HOUSING_INERTIA = Limit("moment of inertia", MIN_DOF_INERTIA, 1e7, "kg m^2")
 #: Unbalance m e: 1e-12 .. 100 kg m (ISO G2.5 on a 100 t rotor at 3000 rpm: about 1 kg m).
 UNBALANCE = Limit("unbalance", 1e-12, 100.0, "kg m")
 
@@ -123,7 +126,8 @@ UNBALANCE = Limit("unbalance", 1e-12, 100.0, "kg m")
 #: Springs that must be positive (pedestal, coupling lateral, contact, run override):
 #: 1 N/m .. 1e13 N/m.
 STIFFNESS = Limit("stiffness", 1.0, 1e13, "N/m")
-#: Direct bearing stiffness kxx, kyy: 0 .. 1e13 N/m (0 = no support in that direction).
+#: Direct bearing stiffness kxx, kyy: 0 .. 1e13 N/m, and either 0 (no support in that
+#: direction) or at least STIFFNESS.lo (a support softer than 1 N/m is none).
 DIRECT_STIFFNESS = Limit("direct stiffness", 0.0, 1e13, "N/m")
 #: Cross-coupled bearing stiffness kxy, kyx: |k| <= 1e13 N/m.
 CROSS_STIFFNESS = Limit("cross-coupled stiffness", -1e13, 1e13, "N/m")

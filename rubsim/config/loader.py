@@ -285,12 +285,14 @@ def _check_massive_nodes(n_nodes: int, elements: list[ShaftElement], disks: tupl
                 f"shaft: node {node + 1} is joined only by couplings and carries no disk, so "
                 "its DOF would have no mass; put a disk (e.g. the motor's inertia) there"
             )
-        for what in ("mass", "Id", "Ip"):
-            if sum(getattr(d, what) for _, d in here) <= 0:
+        for what, least in (("mass", lim.MASS.lo), ("Id", lim.MIN_DOF_INERTIA),
+                            ("Ip", lim.MIN_DOF_INERTIA)):
+            if sum(getattr(d, what) for _, d in here) < least:
                 i = here[0][0]
                 raise ValueError(
                     f"disks.{i + 1}.{what}: node {node + 1} is joined only by couplings, so its "
-                    f"disk must give it a positive {what} (else that DOF has no mass)"
+                    f"disk must give it a positive {what}, at least {lim.fmt(least)} (else that "
+                    "DOF has no mass)"
                 )
 
 

@@ -14,6 +14,7 @@ import math
 from typing import Annotated, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     BeforeValidator,
     ConfigDict,
@@ -89,7 +90,18 @@ Modulus = Annotated[float, _q("pressure", lim.MODULUS)]
 Density = Annotated[float, _q("density", lim.DENSITY)]
 Load = Annotated[float, _q("force", lim.LOAD)]
 Stiffness = Annotated[float, _q("stiffness", lim.STIFFNESS)]
-DirectStiffness = Annotated[float, _q("stiffness", lim.DIRECT_STIFFNESS)]
+def _zero_or_support(value: float) -> float:
+    if 0 < value < lim.STIFFNESS.lo:
+        raise ValueError(
+            f"a direct stiffness is 0 (no support) or at least {lim.fmt(lim.STIFFNESS.lo)} N/m, "
+            f"got {lim.fmt(value)} N/m"
+        )
+    return value
+
+
+DirectStiffness = Annotated[
+    float, _q("stiffness", lim.DIRECT_STIFFNESS), AfterValidator(_zero_or_support)
+]
 CrossStiffness = Annotated[float, _q("stiffness", lim.CROSS_STIFFNESS)]
 Damping = Annotated[float, _q("damping", lim.DAMPING)]
 CrossDamping = Annotated[float, _q("damping", lim.CROSS_DAMPING)]

@@ -250,6 +250,10 @@ def test_unsupported_rotor_is_refused_naming_the_direction():
     data["bearings"][0]["kxx"] = 0
     with pytest.raises(RigFileError, match=r"not supported horizontally \(x\): only bearing2"):
         _load(data)
+    data = _base()
+    data["bearings"][0]["kyy"] = 1e-300  # "positive" but no support: refused as such
+    with pytest.raises(RigFileError, match=r"bearings\.1\.kyy: a direct stiffness is 0"):
+        _load(data)
 
 
 def _plane_dofs(rig, axis: str) -> np.ndarray:
@@ -402,10 +406,11 @@ def test_docs_list_every_range():
 def test_coupling_only_node_needs_its_disk_inertia(field):
     """modarot's motor node is joined only by the coupling: Id = 0 or Ip = 0 there would
     leave a massless DOF (a singular mass matrix) and is refused naming the disk field."""
-    data = _base("modarot")
-    data["disks"][0][field] = 0.0
-    with pytest.raises(RigFileError, match=rf"disks\.1\.{field}: node 1 is joined only by"):
-        _load(data)
+    for tiny in (0.0, 1e-300):
+        data = _base("modarot")
+        data["disks"][0][field] = tiny
+        with pytest.raises(RigFileError, match=rf"disks\.1\.{field}: node 1 is joined only by"):
+            _load(data)
     data = _base("modarot")
     del data["disks"][0]
     with pytest.raises(RigFileError, match=r"shaft: node 1 is joined only by couplings"):
