@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from rubsim.errors import InputError
+
 
 def fmt(x: float) -> str:
     """A number for a message: up to 6 digits, or a short exponent (``1e-4``, ``2.5e6``)."""
@@ -69,10 +71,10 @@ class Limit:
         return f"{self._with_unit(value)} is not a plausible {self.what} (allowed {self.allowed})"
 
     def check(self, value: float, name: str) -> float:
-        """Return ``float(value)`` or raise ``ValueError("name: reason")``."""
+        """Return ``float(value)`` or raise ``InputError("name: reason")`` (a ValueError)."""
         why = self.problem(value)
         if why is not None:
-            raise ValueError(f"{name}: {why}")
+            raise InputError(f"{name}: {why}")
         return float(value)
 
 
@@ -172,12 +174,12 @@ GRAVITY = Limit("gravity", 0.0, 1000.0, "m/s^2")
 SPEED_RPM = Limit("speed", 0.0, 1e6, "rpm")
 #: A turning rotor turns at least this fast, rpm (below it an oil film's eccentricity rounds
 #: to 1); a speed is 0 (at rest, where allowed) or at least this.
-MIN_SPIN_RPM = 1e-3
+MIN_SPIN_RPM = 0.01
 #: Simulated time: 1 µs .. 1e6 s.
 DURATION = Limit("duration", 1e-6, 1e6, "s")
 #: Time step: 1 ns .. 0.1 s.
 DT = Limit("time step", 1e-9, 0.1, "s")
-#: Seconds skipped by statistics (also shorter than the run).
-SETTLE = Limit("settle time", 0.0, 1e6, "s")
+#: Times of a speed profile (and any time within a run): 0 .. 1e6 s.
+TIME = Limit("time", 0.0, 1e6, "s")
 #: Bandwidth of the PI speed controller: 1 mHz .. 10 kHz.
 BANDWIDTH_HZ = Limit("bandwidth", 1e-3, 1e4, "Hz")

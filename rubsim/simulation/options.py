@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass
 from typing import Literal
 
 from rubsim.config import limits as lim
+from rubsim.errors import InputError
 
 RPM = 2.0 * math.pi / 60.0
 
@@ -19,28 +20,29 @@ DEFAULT_SETTLE_FRACTION = 0.2
 def _check_speed(rpm: float, name: str) -> None:
     lim.SPEED_RPM.check(rpm, name)
     if rpm < lim.MIN_SPIN_RPM:
-        raise ValueError(f"{name}: must be at least {lim.fmt(lim.MIN_SPIN_RPM)} rpm, got {rpm:g}")
-
-
-def check_settle(settle: float, duration: float) -> float:
-    """The one rule for a settle time (simulate, report): finite, >= 0, shorter than the run.
-
-    Raises
-    ------
-    ValueError
-        ``settle: ...``.
-    """
-    lim.SETTLE.check(settle, "settle")
-    if not settle < duration:
-        raise ValueError(
-            f"settle: {settle:g} s must be shorter than the duration of the run ({duration:g} s)"
-        )
-    return float(settle)
+        raise InputError(f"{name}: must be at least {lim.fmt(lim.MIN_SPIN_RPM)} rpm, got {rpm:g}")
 
 
 def default_settle(duration: float) -> float:
     """Seconds the statistics skip when not told: 1 s, or a fifth of a shorter record."""
     return min(DEFAULT_SETTLE_S, DEFAULT_SETTLE_FRACTION * duration)
+
+
+def check_settle(settle: float, duration: float) -> float:
+    """The one settle-time rule (``simulate`` and ``report``): 0 <= settle < duration.
+
+    Raises
+    ------
+    rubsim.errors.InputError
+        Naming the value and the duration.
+    """
+    if isinstance(settle, bool) or not isinstance(settle, (int, float)):
+        raise InputError(f"settle: expected a number of seconds, got {settle!r}")
+    if not (math.isfinite(settle) and 0.0 <= settle < duration):
+        raise InputError(
+            f"settle: {settle:g} s: must be >= 0 s and shorter than the run ({duration:g} s)"
+        )
+    return float(settle)
 
 
 @dataclass(frozen=True)
@@ -106,25 +108,25 @@ class RunOptions:
         lim.DURATION.check(self.duration, "duration")
         lim.DT.check(self.dt, "dt")
         if self.dt >= self.duration:
-            raise ValueError("dt: must be shorter than the duration")
+            raise InputError("dt: must be shorter than the duration")
         if isinstance(self.record_every, bool) or not isinstance(self.record_every, int):
-            raise ValueError(  # noqa: TRY004 (the options raise ValueError("field: reason"))
+            raise InputError(  # noqa: TRY004 (the options raise InputError("field: reason"))
                 f"record_every: expected a whole number, got {self.record_every!r}"
             )
         if self.record_every < 1:
-            raise ValueError("record_every: must be >= 1")
+            raise InputError("record_every: must be >= 1")
         for name, allowed in (("contact_scheme", ("implicit", "explicit")),
                               ("motor", ("balance", "pi", "none")),
                               ("initial", ("steady", "rest")),
                               ("static_state", (None, "film_equilibrium", "linearised"))):
             if getattr(self, name) not in allowed:
                 names = [repr(a) for a in allowed if a is not None]
-                raise ValueError(f"{name}: must be {', '.join(names[:-1])} or {names[-1]}")
+                raise InputError(f"{name}: must be {', '.join(names[:-1])} or {names[-1]}")
         lim.BANDWIDTH_HZ.check(self.motor_bandwidth_hz, "motor_bandwidth_hz")
         if self.settle is not None:
             check_settle(self.settle, self.duration)
         if (self.speed_rpm is None) == (self.profile is None):
-            raise ValueError("speed: give either a constant speed or a speed profile")
+            raise InputError("speed: give either a constant speed or a speed profile")
         for name, limit in (("clearance", lim.CLEARANCE), ("contact_stiffness", lim.STIFFNESS),
                             ("friction", lim.FRICTION)):
             if getattr(self, name) is not None:
@@ -134,13 +136,13 @@ class RunOptions:
         if self.profile is not None:
             times, speeds = self.profile
             if len(times) != len(speeds) or len(times) < 2:
-                raise ValueError("profile: needs at least two (time, rpm) rows")
+                raise InputError("profile: needs at least two (time, rpm) rows")
             for t in times:
-                lim.SETTLE.check(t, "profile: a time")
+                lim.TIME.check(t, "profile: a time")
             for v in speeds:
                 _check_speed(v, "profile: a speed")
             if any(b <= a for a, b in zip(times, times[1:])):
-                raise ValueError("profile: times must be strictly increasing")
+                raise InputError("profile: times must be strictly increasing")
 
     def check_rig(self, rig) -> None:
         """The rules between these options and a rig: a clearance override (or a preload's
@@ -148,12 +150,12 @@ class RunOptions:
 
         Raises
         ------
-        ValueError
+        rubsim.errors.InputError
             ``clearance: ...``.
         """
         contact = getattr(rig, "contact", None)
         if None not in (self.clearance, contact) and abs(self.clearance) >= contact.rotor_radius:
-            raise ValueError(
+            raise InputError(
                 f"clearance: {lim.fmt(self.clearance)} m is larger than the rotor radius at "
                 f"the contact ({lim.fmt(contact.rotor_radius * 1e3)} mm)"
             )
