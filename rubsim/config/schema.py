@@ -57,7 +57,7 @@ def _q(dimension: str | None, limit: lim.Limit):
         if isinstance(raw, bool):
             raise ValueError(f"expected a {limit.what}, got a boolean")  # noqa: TRY004
         if not isinstance(raw, (int, float, str)):
-            raise ValueError(f"expected a {limit.what}, got {type(raw).__name__} {raw!r}")
+            raise ValueError(f"expected a {limit.what}, got {type(raw).__name__} {raw!r}")  # noqa: TRY004
         if dimension is None and not _is_bare(raw):
             raise ValueError(f"expected a plain number ({limit.what}), got {raw!r}")
         value = parse_quantity(raw, dimension or "number")

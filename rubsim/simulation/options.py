@@ -110,7 +110,7 @@ class RunOptions:
         if self.dt >= self.duration:
             raise InputError("dt: must be shorter than the duration")
         if isinstance(self.record_every, bool) or not isinstance(self.record_every, int):
-            raise InputError(  # noqa: TRY004 (the options raise InputError("field: reason"))
+            raise InputError(
                 f"record_every: expected a whole number, got {self.record_every!r}"
             )
         if self.record_every < 1:

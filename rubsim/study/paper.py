@@ -83,7 +83,7 @@ class StudyOptions:
         for rpm in self.speeds_rpm:
             lim.SPEED_RPM.check(rpm, "speeds_rpm")
         if isinstance(self.workers, bool) or not isinstance(self.workers, int):
-            raise InputError(f"workers: expected a whole number, got {self.workers!r}")  # noqa: TRY004
+            raise InputError(f"workers: expected a whole number, got {self.workers!r}")
         if self.workers < 1:
             raise ValueError("workers must be >= 1")
         bad = [s for s in self.contact_schemes if s not in SCHEMES]
