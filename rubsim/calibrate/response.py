@@ -1,0 +1,249 @@
+"""Time-domain response targets: what a measured rub run is compared with.
+
+Each :class:`ResponseTarget` names one number measured on a rig running at a constant speed
+with rub (and, for ``orbit_ratio``, the same rig without rub), computed from the settled part
+of a :class:`rubsim.simulation.results.SimulationResult`:
+
+``rms``
+    Standard deviation (RMS about the mean) of one probe, SI units of the probe:
+    ``housing.x`` (any housing DOF: x, y, z, rx, ry, rz; m or rad), ``torsion.<station>``
+    (torsional angle at a labelled node, rad), ``rotor.<station>.x`` / ``.y`` (m),
+    ``relative.x`` / ``.y`` (rotor at the seal minus the housing, m).
+``contacts_per_arc``
+    Mean number of contact events per rubbing arc (events closer than half a revolution are
+    one arc; :func:`rubsim.signal.contact_stats.contact_statistics`); 0 without contact.
+``force_ratio``
+    Largest normal contact force over the mean static bearing load (the rigid-pin
+    reactions of the rotor's weight, :func:`rubsim.analysis.static.support_reactions`).
+``orbit_ratio``
+    Peak-to-peak orbit size at a station with rub over without, the larger of the x and y
+    peak-to-peak values of each run (probe: the station label).
+``settling_time``
+    Time (from the start of the run, s) after which the largest normal force of every
+    complete revolution stays within ``STEADY_BAND`` of its final level (the mean over the last
+    ``STEADY_TAIL_S`` seconds); ``nan`` when the last complete revolution is still outside the
+    band (not settled within the run) or when there is no contact.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from rubsim.calibrate.frequencies import CalibrationError
+from rubsim.dofs import HOUSING_DOF
+from rubsim.signal.contact_stats import contact_statistics
+from rubsim.simulation.results import SimulationResult
+
+__all__ = [
+    "RESPONSE_KINDS",
+    "STEADY_BAND",
+    "STEADY_TAIL_S",
+    "ResponseTarget",
+    "contacts_per_arc",
+    "orbit_size",
+    "peak_normal_force",
+    "per_revolution_peaks",
+    "probe_record",
+    "probe_rms",
+    "settling_time",
+]
+
+ResponseKind = Literal["rms", "contacts_per_arc", "force_ratio", "orbit_ratio",
+                       "settling_time"]
+RESPONSE_KINDS: tuple[str, ...] = ("rms", "contacts_per_arc", "force_ratio", "orbit_ratio",
+                                   "settling_time")
+#: Relative band around the final per-revolution peak force that counts as settled.
+STEADY_BAND = 0.1
+#: Seconds at the end of a run whose mean per-revolution peak force is the final level.
+STEADY_TAIL_S = 2.0
+_NEEDS_PROBE = {"rms", "orbit_ratio"}
+
+
+@dataclass(frozen=True)
+class ResponseTarget:
+    """One measured response number the calibrated rig must reproduce.
+
+    Parameters
+    ----------
+    kind : {"rms", "contacts_per_arc", "force_ratio", "orbit_ratio", "settling_time"}
+        What is measured (see the module docstring).
+    speed_rpm : float
+        Constant running speed of the run, rpm (> 0).
+    value : float
+        Measured (or published) value, SI units of the kind (m or rad for ``rms``, s for
+        ``settling_time``, dimensionless otherwise); > 0.
+    probe : str
+        ``rms``: ``housing.<dof>``, ``torsion.<station>``, ``rotor.<station>.<x|y>`` or
+        ``relative.<x|y>``; ``orbit_ratio``: a station label; empty for the other kinds.
+    weight : float
+        Weight of the log-ratio ``ln(fitted / value)`` in the least-squares sum (>= 0).
+    label : str
+        Name for reports.
+    """
+
+    kind: ResponseKind
+    speed_rpm: float
+    value: float
+    probe: str = ""
+    weight: float = 1.0
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in RESPONSE_KINDS:
+            raise CalibrationError(
+                f"response target kind must be one of {RESPONSE_KINDS}, got {self.kind!r}")
+        if not (self.speed_rpm > 0.0 and math.isfinite(self.speed_rpm)):
+            raise CalibrationError(f"{self.name}: speed_rpm must be > 0, got {self.speed_rpm!r}")
+        if not (self.value > 0.0 and math.isfinite(self.value)):
+            raise CalibrationError(f"{self.name}: value must be > 0, got {self.value!r}")
+        if self.weight < 0.0:
+            raise CalibrationError(f"{self.name}: weight must be >= 0, got {self.weight}")
+        if (self.kind in _NEEDS_PROBE) != bool(self.probe):
+            need = "needs a probe" if self.kind in _NEEDS_PROBE else "takes no probe"
+            raise CalibrationError(f"{self.name}: a {self.kind!r} target {need}")
+        if self.kind == "rms":
+            _parse_probe(self.probe)
+
+    @property
+    def name(self) -> str:
+        """The label, or e.g. ``rms housing.x @ 700 rpm``."""
+        if self.label:
+            return self.label
+        probe = f" {self.probe}" if self.probe else ""
+        return f"{self.kind}{probe} @ {self.speed_rpm:g} rpm"
+
+    @property
+    def needs_baseline(self) -> bool:
+        """True when a run without rub at the same speed is needed too."""
+        return self.kind == "orbit_ratio"
+
+
+def _parse_probe(probe: str) -> tuple[str, ...]:
+    parts = tuple(probe.split("."))
+    ok = (
+        (len(parts) == 2 and parts[0] == "housing" and parts[1] in HOUSING_DOF)
+        or (len(parts) == 2 and parts[0] == "torsion" and parts[1] != "")
+        or (len(parts) == 3 and parts[0] == "rotor" and parts[2] in ("x", "y"))
+        or (len(parts) == 2 and parts[0] == "relative" and parts[1] in ("x", "y"))
+    )
+    if not ok:
+        raise CalibrationError(
+            f"probe {probe!r}: expected housing.<{'|'.join(HOUSING_DOF)}>, torsion.<station>, "
+            "rotor.<station>.<x|y> or relative.<x|y>")
+    return parts
+
+
+def _station(result: SimulationResult, name: str, probe: str) -> str:
+    if name not in result.all_stations:
+        raise CalibrationError(
+            f"probe {probe!r}: no station {name!r} in the run (stations: "
+            f"{', '.join(result.all_stations)})")
+    return name
+
+
+def probe_record(result: SimulationResult, probe: str, settle: float) -> np.ndarray:
+    """The settled record of one probe, SI (m or rad).
+
+    Parameters
+    ----------
+    result : SimulationResult
+    probe : str
+        ``housing.<dof>``, ``torsion.<station>``, ``rotor.<station>.<x|y>``, ``relative.<x|y>``.
+    settle : float
+        Seconds skipped at the start.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    parts = _parse_probe(probe)
+    ds = result.after(settle)
+    if parts[0] in ("housing", "relative"):
+        var = "housing" if parts[0] == "housing" else "relative_displacement"
+        if var not in ds:
+            raise CalibrationError(f"probe {probe!r}: the run has no housing")
+        dim = "housing_dof" if parts[0] == "housing" else "axis"
+        return ds[var].sel({dim: parts[1]}).values
+    station = _station(result, parts[1], probe)
+    if parts[0] == "torsion":
+        return ds["torsion"].sel(station=station).values
+    return ds["rotor_displacement"].sel(station=station, axis=parts[2]).values
+
+
+def probe_rms(result: SimulationResult, probe: str, settle: float) -> float:
+    """RMS about the mean of a probe's settled record, SI (see :func:`probe_record`)."""
+    return float(np.std(probe_record(result, probe, settle)))
+
+
+def contacts_per_arc(result: SimulationResult, settle: float) -> float:
+    """Mean contact events per rubbing arc of the settled record; 0 without contact."""
+    ds = result.after(settle)
+    dt = float(result.time[1] - result.time[0])
+    stats = contact_statistics(ds["normal_force"].values, dt,
+                               shaft_angle=ds["shaft_angle"].values)
+    return float(stats.contacts_per_arc) if stats.n_arcs else 0.0
+
+
+def peak_normal_force(result: SimulationResult, settle: float) -> float:
+    """Largest normal contact force of the settled record, N."""
+    return float(result.after(settle)["normal_force"].max())
+
+
+def orbit_size(result: SimulationResult, station: str, settle: float) -> float:
+    """Larger of the x and y peak-to-peak displacements at a station, m."""
+    _station(result, station, station)
+    ds = result.after(settle)["rotor_displacement"].sel(station=station)
+    return float(max(np.ptp(ds.sel(axis=a).values) for a in ("x", "y")))
+
+
+def per_revolution_peaks(result: SimulationResult) -> tuple[np.ndarray, np.ndarray]:
+    """Largest normal force in each *complete* revolution and the revolution's start time.
+
+    Returns
+    -------
+    start_s, peak_n : numpy.ndarray
+    """
+    angle = result.dataset["shaft_angle"].values
+    force = result.dataset["normal_force"].values
+    rev = np.floor((angle - angle[0]) / (2.0 * np.pi)).astype(int)
+    starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
+    peaks = np.maximum.reduceat(force, starts)
+    # the last revolution is partial unless the record ends exactly on a boundary
+    return result.time[starts][:-1], peaks[:-1]
+
+
+def settling_time(result: SimulationResult, band: float = STEADY_BAND,
+                  tail_s: float = STEADY_TAIL_S) -> float:
+    """When the per-revolution peak force settles within ``band`` of its final level, s.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    band : float
+        Relative half-width of the band (0.1: ±10 %).
+    tail_s : float
+        The final level is the mean peak over revolutions starting in the last ``tail_s``.
+
+    Returns
+    -------
+    float
+        Start time of the first revolution after the last one outside the band; ``nan``
+        when the last complete revolution is outside (not settled within the run) or there
+        is no contact.
+    """
+    t, peaks = per_revolution_peaks(result)
+    if t.size < 2:
+        return float("nan")
+    final = float(np.mean(peaks[t >= t[-1] - tail_s]))
+    if final <= 0.0:
+        return float("nan")
+    outside = np.flatnonzero(np.abs(peaks - final) > band * final)
+    if outside.size == 0:
+        return float(t[0])
+    if outside[-1] == t.size - 1:
+        return float("nan")
+    return float(t[outside[-1] + 1])
