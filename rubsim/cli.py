@@ -236,6 +236,11 @@ def simulate(
         float | None, typer.Option("--contact-stiffness", help="Override k_c, MN/m.")
     ] = None,
     initial: Annotated[str, typer.Option("--initial", help="steady or rest.")] = "steady",
+    static_state: Annotated[
+        str | None,
+        typer.Option("--static-state", help="film_equilibrium or linearised (paper eq. 25); "
+                     "default: the rig file's [static] state."),
+    ] = None,
     out: Annotated[Path | None, typer.Option("--out", help="Results file (.nc).")] = None,
     continue_from: Annotated[
         Path | None, typer.Option("--continue-from", help="Start from the end of this run.")
@@ -264,6 +269,7 @@ def simulate(
         contact_scheme=contact, motor=motor, initial=initial, settle=settle,
         clearance=None if clearance is None else clearance * 1e-6, friction=friction,
         contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+        static_state=static_state,
     )
     the_rig = load_rig(rig)
     previous = None
@@ -279,6 +285,10 @@ def simulate(
     if out is not None:
         result.save(out)
     summary = result.summary(options.settle_s)
+    attrs = result.dataset.attrs
+    summary["static_state"] = attrs.get("static_state", "film_equilibrium")
+    if "seal_static_interference_m" in attrs:  # positive: the seal touches at rest
+        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] * 1e6
     if summary_json:
         print_json(summary)
     else:
@@ -303,7 +313,8 @@ def _print_summary(summary: dict, out: Path | None) -> None:
 
     table = Table("quantity", "value", title="simulation summary")
     for key in ("steps", "wall_s", "dof", "contact_fraction", "contact_events",
-                "max_normal_force_n", "torsional_rms_urad", "speed_mean_rpm", "speed_ripple_rpm"):
+                "max_normal_force_n", "torsional_rms_urad", "speed_mean_rpm", "speed_ripple_rpm",
+                "static_state", "seal_static_interference_um"):
         if key in summary:
             v = summary[key]
             table.add_row(key, f"{v:.4g}" if isinstance(v, float) else str(v))
