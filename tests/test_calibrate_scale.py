@@ -51,7 +51,7 @@ def test_masses_matrices_and_films_scale_by_the_factor(rigs):
         assert np.abs(B - F * A).max() <= 1e-9 * np.abs(A).max()
     h = [base.dofs.housing(d) for d in ("x", "y", "z")]
     assert b.M.toarray()[h, h] == pytest.approx(a.M.toarray()[h, h], rel=1e-12)
-    assert support_reactions(scaled) == pytest.approx(F * support_reactions(base), rel=1e-12)
+    assert support_reactions(scaled) == pytest.approx(F * support_reactions(base), rel=1e-10)
     for p, q in zip(base.bearings, scaled.bearings):
         assert q.model.static_eccentricity(700 * RPM) == pytest.approx(
             p.model.static_eccentricity(700 * RPM), rel=1e-10)

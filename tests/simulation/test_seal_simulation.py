@@ -5,7 +5,8 @@ t = 0 with N = k_c times the static interference; a run started at rest with no 
 at rest in either static state (start state and static load agree); and the default seal
 (reference "static", offset 0, clearance > 0) reproduces the runs of the code before the seal
 placement existed (tests/simulation/data/seal_default_regression.npz, written by that code:
-modarot 1090 rpm and two_disk 900 rpm, 0.1 s, dt 1e-4, every 5th step).
+modarot 1090 rpm and two_disk 900 rpm, 0.1 s, dt 1e-4, every 5th step; the modarot of that
+code is kept as tests/simulation/data/modarot_issue4.toml).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from rubsim.simulation.options import RPM, RunOptions
 from rubsim.simulation.run import simulate
 
 DATA = Path(__file__).parent / "data" / "seal_default_regression.npz"
+OLD_MODAROT = Path(__file__).parent / "data" / "modarot_issue4.toml"
 
 
 def _two_disk(unbalance: bool = True, static: str | None = None, **contact):
@@ -44,7 +46,8 @@ def _two_disk(unbalance: bool = True, static: str | None = None, **contact):
 @pytest.mark.parametrize(("name", "rpm"), [("modarot", 1090.0), ("two_disk", 900.0)])
 def test_default_seal_reproduces_the_runs_before_seal_placement(name, rpm):
     ref = np.load(DATA)
-    rig = load_rig(name)
+    # the reference runs used the modarot rig of issue 4 (re-built since): its file is kept
+    rig = load_rig(OLD_MODAROT if name == "modarot" else name)
     ds = simulate(rig, RunOptions(duration=0.1, speed_rpm=rpm, dt=1e-4, record_every=5)).dataset
     assert ref[f"{name}_normal_force"].max() > 0  # the reference run rubs
     got = {
