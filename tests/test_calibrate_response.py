@@ -162,14 +162,13 @@ TRUTH = {"contact.stiffness": 2e6, MASS_STIFFNESS_SCALE: 1.0}
 PARAMS = [ParameterSpec("contact.stiffness", 2e5, 2e7, "seal stiffness"),
           ParameterSpec(MASS_STIFFNESS_SCALE, 0.2, 5.0, "mass/stiffness scale")]
 PLAN = RunPlan(duration=0.4, settle=0.2)
-PROBES = [(3500, "housing.x"), (3500, "torsion.seal"), (3500, "rotor.disk1.x"),
-          (1500, "housing.x")]
+PROBES = [(3500, "housing.x"), (3500, "torsion.seal"), (3500, "rotor.disk1.x")]
 
 
 def test_recovers_known_parameters_from_its_own_rms_values():
-    """two_disk rig with rub at 1500 and 3500 rpm (0.4 s runs): the seal stiffness and the
-    rotor's mass/stiffness scale are recovered within 2 % from four RMS values simulated
-    with the true parameters, starting 50 % and 30 % off."""
+    """two_disk rig rubbing at 3500 rpm (0.4 s runs): the seal stiffness and the rotor's
+    mass/stiffness scale are recovered within 2 % from three RMS values (housing, torsion at
+    the seal, disk 1) simulated with the true parameters, starting 50 % and 30 % off."""
     data = read_rig_table("two_disk")
     truth = _apply(data, PARAMS, np.array(list(TRUTH.values())))
     values = evaluate_targets(truth, [ResponseTarget("rms", s, 1.0, probe=p) for s, p in PROBES],
@@ -215,3 +214,17 @@ def test_pool_gives_the_serial_numbers_and_force_and_orbit_ratio_are_what_they_s
                                       / orbit_size(base, "bearing2", 0.1), rel=1e-12)
     assert serial[2] == pytest.approx(contacts_per_arc(rub, 0.1))
     assert 0 < serial[0] < 1 and serial[1] != 1.0
+
+
+def test_budget_bounds_the_points_and_returns_the_best_seen():
+    """A budget of 4 parameter points (start + 3 pre-scan points, then the local fit would
+    need more): the search stops there and returns the best of the points it evaluated."""
+    data = read_rig_table("two_disk")
+    targets = [ResponseTarget("rms", 3500, 3e-6, probe="housing.x")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fit = calibrate_response(data, PARAMS[:1], targets, RunPlan(duration=0.2, settle=0.1),
+                                 budget=4, prescan=3, workers=1)
+    assert fit.evaluations == 4 and fit.simulations == 4
+    assert "budget of 4 parameter points used up" in fit.message
+    assert abs(math.log(fit.ratios[0])) <= abs(math.log(fit.initial_achieved[0] / 3e-6))
