@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 from rubsim.atomic import write_text_atomic
+from rubsim.report.markdown import md_text
 from rubsim.plots.figures import save_figure
 from rubsim.plots.linear import plot_bode, plot_campbell
 from rubsim.plots.settling import plot_peak_force
@@ -220,7 +221,7 @@ def _findings_section(study, schemes: list[str]) -> list[str]:
     return lines + [""]
 
 
-def _summary_section(study, schemes) -> list[str]:
+def _summary_section(study, schemes, rig=None) -> list[str]:
     """What is reproduced and what is not, in plain words."""
     lead = study.schemes[schemes[0]]
     held = [f for f in lead["findings"] if f["held"]]
@@ -245,6 +246,10 @@ def _summary_section(study, schemes) -> list[str]:
                  "bearings, seal clearance and contact stiffness are not published), and the "
                  "RMS values and the force ratio scale with the unbalance over the rotor mass "
                  "and with the seal's unpublished static interference; see the notes below.")
+    known = (rig.notes.get("provisional") if rig is not None else None)
+    if known:  # what the rig's own calibration record says it does not reach, and why
+        lines.append(f"- **Known limits of this rig** (its `[notes] provisional`): "
+                     f"{md_text(known)}.")
     return lines + [""]
 
 
@@ -271,7 +276,7 @@ def write_study_report(out: Path, study, figures: dict, linear_figs: Figures, ri
     """Write ``report.md`` (figures already drawn) into ``out``; returns the report's path."""
     schemes = list(opts.contact_schemes)
     n_runs = 2 * len(opts.speeds_rpm) * len(schemes)
-    lines = [f"# Rub study of the `{rig.name}` rig (reproduction of the seed paper)", "",
+    lines = [f"# Rub study of the {md_text(rig.name)} rig (reproduction of the seed paper)", "",
              f"{n_runs} runs: {', '.join(f'{s:g}' for s in opts.speeds_rpm)} rpm, with and "
              f"without rub, {' and '.join(schemes)} contact; dt = {opts.dt:g} s, "
              f"{opts.duration:g} s each, motor torque balancing friction (paper eq. 23). "
@@ -279,7 +284,7 @@ def write_study_report(out: Path, study, figures: dict, linear_figs: Figures, ri
              f" for every RMS, spectrum, orbit and contact count; the settling check and the "
              f"peak-force figures cover the whole run. Wall time {study.wall_s:.0f} s.",
              "", "Axis convention: x horizontal, y vertical up (the paper's y is our x).", ""]
-    lines += _summary_section(study, schemes)
+    lines += _summary_section(study, schemes, rig)
     lines += _linear_section(study.linear)
     lines += [f"![{c}]({n})" for n, c in linear_figs] + [""]
     lines += _stability_section(study.linear, opts)
