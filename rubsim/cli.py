@@ -375,6 +375,7 @@ def simulate(
 
         check_output_file(out, "--out")
     the_rig = load_rig(rig)
+    options.check_rig(the_rig)
     previous = None
     if continue_from is not None:
         from rubsim.simulation.results import SimulationResult

@@ -23,6 +23,7 @@ import numpy as np
 import typer
 from typer.core import TyperGroup
 
+from rubsim.config import limits as lim
 from rubsim.errors import InputError
 
 RPM = 2.0 * math.pi / 60.0
@@ -37,11 +38,11 @@ class UsageError(InputError):
 #: More speeds than this in one ``--speeds`` sweep is refused (each is one solve).
 MAX_SPEEDS = 10_000
 #: Speeds above this are not a machine's, rpm (the fastest turbomachines run at ~0.5 M rpm).
-MAX_RPM = 1.0e6
+MAX_RPM = lim.SPEED_RPM.hi
 #: Non-zero speeds below this are refused, rpm: the unbalance force (~ speed²) and the
 #: inertia terms vanish below round-off of the stiffness, and a free rigid-body mode makes
 #: the dynamic stiffness numerically singular.
-MIN_RPM = 0.01
+MIN_RPM = lim.MIN_SPIN_RPM
 GIB = 1024.0**3
 
 

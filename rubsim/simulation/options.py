@@ -6,6 +6,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Literal
 
+from rubsim.config import limits as lim
 from rubsim.errors import InputError
 
 RPM = 2.0 * math.pi / 60.0
@@ -20,12 +21,18 @@ DEFAULT_SETTLE_FRACTION = 0.2
 RECORD_GROUPS = ("rotor", "torsion", "housing", "contact", "speed", "motor")
 
 
+def _check_speed(rpm: float, name: str) -> None:
+    lim.SPEED_RPM.check(rpm, name)
+    if rpm < lim.MIN_SPIN_RPM:
+        raise InputError(f"{name}: must be at least {lim.fmt(lim.MIN_SPIN_RPM)} rpm, got {rpm:g}")
+
+
 def default_settle(duration: float) -> float:
     """Seconds the statistics skip when not told: 1 s, or a fifth of a shorter record."""
     return min(DEFAULT_SETTLE_S, DEFAULT_SETTLE_FRACTION * duration)
 
 
-def check_settle(settle: float, duration: float) -> None:
+def check_settle(settle: float, duration: float) -> float:
     """The one settle-time rule (``simulate`` and ``report``): 0 <= settle < duration.
 
     Raises
@@ -33,10 +40,13 @@ def check_settle(settle: float, duration: float) -> None:
     rubsim.errors.InputError
         Naming the value and the duration.
     """
+    if isinstance(settle, bool) or not isinstance(settle, (int, float)):
+        raise InputError(f"settle: expected a number of seconds, got {settle!r}")
     if not (math.isfinite(settle) and 0.0 <= settle < duration):
         raise InputError(
             f"settle: {settle:g} s: must be >= 0 s and shorter than the run ({duration:g} s)"
         )
+    return float(settle)
 
 
 @dataclass(frozen=True)
@@ -104,44 +114,64 @@ class RunOptions:
     static_state: Literal["film_equilibrium", "linearised"] | None = None
 
     def __post_init__(self) -> None:
-        checks = [
-            (self.duration > 0, "duration", "must be > 0 s"),
-            (self.dt > 0, "dt", "must be > 0 s"),
-            (self.dt < self.duration, "dt", "must be shorter than the duration"),
-            (isinstance(self.record_every, int) and self.record_every >= 1, "record_every",
-             "must be a whole number >= 1"),
-            (len(self.record) > 0 and all(g in RECORD_GROUPS for g in self.record), "record",
-             f"probe groups are {', '.join(RECORD_GROUPS)}"),
-            (self.contact_scheme in ("implicit", "explicit"), "contact_scheme",
-             "must be 'implicit' or 'explicit'"),
-            (self.motor in ("balance", "pi", "none"), "motor", "must be balance, pi or none"),
-            (self.initial in ("steady", "rest"), "initial", "must be 'steady' or 'rest'"),
-            (self.motor_bandwidth_hz > 0, "motor_bandwidth_hz", "must be > 0 Hz"),
-            ((self.speed_rpm is None) != (self.profile is None), "speed",
-             "give either a constant speed or a speed profile"),
-        ]
-        checks.append((self.static_state in (None, "film_equilibrium", "linearised"),
-                       "static_state", "must be 'film_equilibrium' or 'linearised'"))
-        checks.append((self.clearance is None or math.isfinite(self.clearance), "clearance",
-                       "must be a finite length (0 or negative is a preload)"))
-        checks.append((self.contact_stiffness is None or self.contact_stiffness > 0,
-                       "contact_stiffness", "must be > 0"))
-        checks.append((self.friction is None or self.friction >= 0, "friction", "must be >= 0"))
-        for ok, name, why in checks:
-            if not ok:
-                raise ValueError(f"{name}: {why}")
+        # Every number finite and in its plausible range (rubsim.config.limits), then the
+        # rules between them; each message starts with the option's name.
+        lim.DURATION.check(self.duration, "duration")
+        lim.DT.check(self.dt, "dt")
+        if self.dt >= self.duration:
+            raise InputError("dt: must be shorter than the duration")
+        if isinstance(self.record_every, bool) or not isinstance(self.record_every, int):
+            raise InputError(
+                f"record_every: expected a whole number, got {self.record_every!r}"
+            )
+        if self.record_every < 1:
+            raise InputError("record_every: must be >= 1")
+        if not self.record or any(g not in RECORD_GROUPS for g in self.record):
+            raise InputError(f"record: probe groups are {', '.join(RECORD_GROUPS)}")
+        for name, allowed in (("contact_scheme", ("implicit", "explicit")),
+                              ("motor", ("balance", "pi", "none")),
+                              ("initial", ("steady", "rest")),
+                              ("static_state", (None, "film_equilibrium", "linearised"))):
+            if getattr(self, name) not in allowed:
+                names = [repr(a) for a in allowed if a is not None]
+                raise InputError(f"{name}: must be {', '.join(names[:-1])} or {names[-1]}")
+        lim.BANDWIDTH_HZ.check(self.motor_bandwidth_hz, "motor_bandwidth_hz")
         if self.settle is not None:
             check_settle(self.settle, self.duration)
-        if self.speed_rpm is not None and self.speed_rpm <= 0:
-            raise ValueError("speed: must be > 0 rpm")
+        if (self.speed_rpm is None) == (self.profile is None):
+            raise InputError("speed: give either a constant speed or a speed profile")
+        for name, limit in (("clearance", lim.CLEARANCE), ("contact_stiffness", lim.STIFFNESS),
+                            ("friction", lim.FRICTION)):
+            if getattr(self, name) is not None:
+                limit.check(getattr(self, name), name)
+        if self.speed_rpm is not None:
+            _check_speed(self.speed_rpm, "speed")
         if self.profile is not None:
             times, speeds = self.profile
             if len(times) != len(speeds) or len(times) < 2:
-                raise ValueError("profile: needs at least two (time, rpm) rows")
+                raise InputError("profile: needs at least two (time, rpm) rows")
+            for t in times:
+                lim.TIME.check(t, "profile: a time")
+            for v in speeds:
+                _check_speed(v, "profile: a speed")
             if any(b <= a for a, b in zip(times, times[1:])):
-                raise ValueError("profile: times must be strictly increasing")
-            if min(speeds) <= 0:
-                raise ValueError("profile: speeds must be > 0 rpm")
+                raise InputError("profile: times must be strictly increasing")
+
+    def check_rig(self, rig) -> None:
+        """The rules between these options and a rig: a clearance override (or a preload's
+        interference) must be smaller than the rotor radius at the contact, as in a rig file.
+
+        Raises
+        ------
+        rubsim.errors.InputError
+            ``clearance: ...``.
+        """
+        contact = getattr(rig, "contact", None)
+        if None not in (self.clearance, contact) and abs(self.clearance) >= contact.rotor_radius:
+            raise InputError(
+                f"clearance: {lim.fmt(self.clearance)} m is larger than the rotor radius at "
+                f"the contact ({lim.fmt(contact.rotor_radius * 1e3)} mm)"
+            )
 
     @property
     def settle_s(self) -> float:

@@ -73,9 +73,17 @@ class StudyOptions:
     contact_schemes: tuple[str, ...] = SCHEMES
 
     def __post_init__(self) -> None:
-        if not 0 <= self.settle < self.duration:
-            raise ValueError(f"settle {self.settle} s must be >= 0 and below the duration "
-                             f"{self.duration} s")
+        from rubsim.config import limits as lim
+        from rubsim.errors import InputError
+        from rubsim.simulation.options import check_settle
+
+        lim.DURATION.check(self.duration, "duration")
+        lim.DT.check(self.dt, "dt")
+        check_settle(self.settle, self.duration)
+        for rpm in self.speeds_rpm:
+            lim.SPEED_RPM.check(rpm, "speeds_rpm")
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int):
+            raise InputError(f"workers: expected a whole number, got {self.workers!r}")
         if self.workers < 1:
             raise ValueError("workers must be >= 1")
         bad = [s for s in self.contact_schemes if s not in SCHEMES]

@@ -21,8 +21,8 @@ def _error_line(args: list[str]) -> str:
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
-        (["--duration", "1e9"], "1e+13 steps"),
-        (["--dt", "1e-12"], "1e+12 steps"),
+        (["--duration", "1e6"], "1e+10 steps"),  # each value plausible, their ratio not
+        (["--duration", "1e5", "--dt", "1e-6"], "1e+11 steps"),
         (["--record", "rotor,velocity"], "unknown probe group 'velocity'"),
         (["--record-every", "0"], "record_every"),
     ],

@@ -34,8 +34,8 @@ def test_too_many_steps_refused_before_any_computation(rig, monkeypatch):
         raise AssertionError("assembled before the size check")
 
     monkeypatch.setattr("rubsim.simulation.run.assemble", no_assembly)
-    with pytest.raises(ValueError, match=r"1e\+13 steps .* limit of 1e\+09 .* --dt"):
-        simulate(rig, RunOptions(duration=1e9, speed_rpm=700))
+    with pytest.raises(ValueError, match=r"1e\+11 steps .* limit of 1e\+09 .* --dt"):
+        simulate(rig, RunOptions(duration=1e5, dt=1e-6, speed_rpm=700))
 
 
 def test_memory_and_disk_refusals_name_the_option_that_helps(rig, monkeypatch, tmp_path):
