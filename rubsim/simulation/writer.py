@@ -32,6 +32,27 @@ TIME_CHUNK = 16_384
 SEGMENT_GLOB = "[0-9][0-9][0-9][0-9][0-9][0-9].nc"
 
 
+#: File in a partial folder naming the process that writes it.
+WRITER_PID = "writer.pid"
+
+
+def _live_writer(folder: Path) -> bool:
+    """Whether another running process is writing this partial folder."""
+    try:
+        pid = int((folder / WRITER_PID).read_text())
+    except (OSError, ValueError):
+        return False
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, owned by someone else
+        return True
+    return True
+
+
 def partial_path(target: str | Path) -> Path:
     """The folder of segments a streamed run writes before it is complete:
     ``NAME.partial`` beside ``NAME.nc``."""
@@ -115,8 +136,11 @@ class FileSink:
     def append(self, records: dict[str, np.ndarray], final: dict, attrs: dict) -> None:
         """Write one chunk with the state it ends in as a complete segment file."""
         if not self.segments:
+            if _live_writer(self.folder):  # another run streams to the same target
+                self.folder = self.folder.with_name(f"{self.folder.name}.{os.getpid()}")
             shutil.rmtree(self.folder, ignore_errors=True)  # a stale run of this target
             self.folder.mkdir(parents=True)
+            (self.folder / WRITER_PID).write_text(str(os.getpid()))
             self.time_chunk = records["time"].size
         path = self.folder / f"{len(self.segments):06d}.nc"
         tmp = path.with_suffix(".tmp")

@@ -121,3 +121,17 @@ def _flat(d: dict, prefix: str = "") -> dict:
     for k, v in d.items():
         out.update(_flat(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v})
     return out
+
+
+def test_a_second_writer_of_the_same_target_keeps_its_own_segments(rig, tmp_path):
+    """While another live process streams to the target, a run uses NAME.partial.PID and
+    leaves the other's segments alone; both end in a valid file."""
+    target = tmp_path / "r.nc"
+    other = partial_path(target)
+    other.mkdir()
+    (other / "writer.pid").write_text(str(os.getppid()))  # a live process, not this one
+    (other / "000000.nc").write_bytes(b"theirs")
+    res = simulate(rig, RunOptions(duration=0.05, speed_rpm=700, dt=1e-4), out=target)
+    assert res.dataset.attrs["complete"] == 1
+    assert (other / "000000.nc").read_bytes() == b"theirs"
+    assert not (tmp_path / f"{other.name}.{os.getpid()}").exists()
