@@ -4,12 +4,14 @@ Checking the time step solves 40 modes and the contact mode: ~0.1-0.2 s of every
 only repeats the same warnings for the same rig, speed and dt. The messages are kept as JSON
 in ``$RUBSIM_CACHE_DIR`` (default ``$XDG_CACHE_HOME/rubsim`` or ``~/.cache/rubsim``) under a
 key made of the rig's content hash (after the per-run overrides), the start speed, dt, the
-contact and the rubsim version; ``RUBSIM_CACHE_DIR=off`` switches the cache off. A cache that
+contact, and a fingerprint of rubsim's own source files (their sizes and modification times,
+so an edited or reinstalled rubsim never reuses old advice); ``RUBSIM_CACHE_DIR=off`` switches the cache off. A cache that
 cannot be read or written is ignored.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -31,6 +33,17 @@ def cache_dir() -> Path | None:
     return Path(base) / "rubsim"
 
 
+@functools.cache
+def code_fingerprint() -> str:
+    """A digest of the size and modification time of every module of the installed rubsim."""
+    root = Path(rubsim.__file__).parent
+    digest = hashlib.sha256(rubsim.__version__.encode())
+    for path in sorted(root.rglob("*.py")):
+        st = path.stat()
+        digest.update(f"{path.relative_to(root)}:{st.st_size}:{st.st_mtime_ns};".encode())
+    return digest.hexdigest()
+
+
 def cached_warnings(key_parts: tuple, compute: Callable[[], None]) -> list[str]:
     """Issue the warnings ``compute()`` issues, computing them only on a cache miss.
 
@@ -47,7 +60,7 @@ def cached_warnings(key_parts: tuple, compute: Callable[[], None]) -> list[str]:
         The messages.
     """
     folder = cache_dir()
-    key = hashlib.sha256(json.dumps([rubsim.__version__, *key_parts]).encode()).hexdigest()
+    key = hashlib.sha256(json.dumps([code_fingerprint(), *key_parts]).encode()).hexdigest()
     path = folder / f"advice-{key[:24]}.json" if folder is not None else None
     messages = None
     if path is not None:

@@ -32,3 +32,22 @@ def test_second_run_reuses_the_warnings_without_the_modal_solve(tmp_path, monkey
     monkeypatch.setenv("RUBSIM_CACHE_DIR", "off")
     run_module.simulate(rig, RunOptions(duration=0.01, speed_rpm=700))
     assert len(calls) == 3
+
+
+def test_an_edited_module_changes_the_cache_key(tmp_path, monkeypatch):
+    """Advice cached by one build of rubsim is not reused by an edited one."""
+    from rubsim.simulation import advice_cache
+
+    fake = tmp_path / "pkg"
+    (fake / "sub").mkdir(parents=True)
+    (fake / "__init__.py").write_text("")
+    module = fake / "sub" / "advice.py"
+    module.write_text("x = 1\n")
+    monkeypatch.setattr(advice_cache.rubsim, "__file__", str(fake / "__init__.py"))
+    advice_cache.code_fingerprint.cache_clear()
+    before = advice_cache.code_fingerprint()
+    module.write_text("x = 22\n")  # another size: another fingerprint whatever the clock
+    advice_cache.code_fingerprint.cache_clear()
+    after = advice_cache.code_fingerprint()
+    advice_cache.code_fingerprint.cache_clear()
+    assert before != after
