@@ -341,7 +341,7 @@ def simulate(
     """Time simulation of the rub (Newmark, implicit contact). Statistics skip --settle s."""
     from rubsim.config.loader import load_rig
     from rubsim.integrate.newmark import SimulationDiverged
-    from rubsim.simulation.budget import CHUNK_STEPS
+    from rubsim.simulation.budget import STREAM_MIN_STEPS
     from rubsim.simulation.options import RunOptions
     from rubsim.simulation.records import parse_groups
     from rubsim.simulation.run import simulate as run_simulation
@@ -383,8 +383,8 @@ def simulate(
 
         previous = SimulationResult.load(continue_from)
         check_continuable(previous.dataset, continue_from)
-    # runs longer than one chunk of steps stream their records to --out as they go
-    stream_to = out if out is not None and options.n_steps > CHUNK_STEPS else None
+    # long runs stream their records to --out as they go; short ones are saved once at the end
+    stream_to = out if out is not None and options.n_steps > STREAM_MIN_STEPS else None
     try:
         result = _run_with_progress(run_simulation, the_rig, options, previous, stream_to)
     except SimulationDiverged as err:

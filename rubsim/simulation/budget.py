@@ -30,7 +30,11 @@ MEMORY_SHARE = 0.8
 #: Memory of the imported libraries and the model, bytes (measured ~270 MB).
 BASE_MEMORY = 300 * 2**20
 #: Steps per chunk of the step loop (records of one chunk are in memory at once).
-CHUNK_STEPS = 20_000
+CHUNK_STEPS = 50_000
+#: The command line streams a run to ``--out`` only past this many steps; a shorter run (the
+#: paper's 10 s at 1e-4 s, ~40 MB of records in memory) is written once at the end, which is
+#: ~1 s faster than five segments and their join.
+STREAM_MIN_STEPS = 100_000
 
 
 @dataclass(frozen=True)
