@@ -57,8 +57,8 @@ from rubsim.calibrate.frequencies import (
     CalibrationError,
     ParameterSpec,
     Target,
+    _initial_values,
     achieved_frequencies,
-    get_path,
     set_path,
 )
 from rubsim.calibrate.response import ResponseTarget
@@ -140,18 +140,12 @@ def _apply(data: dict, parameters: Sequence[ParameterSpec], values: np.ndarray) 
 
 
 def _start_values(data: dict, parameters: Sequence[ParameterSpec]) -> np.ndarray:
-    spec = parse_rig(data, "rig file to calibrate")
-    out = []
-    for p in parameters:
-        if p.path == MASS_STIFFNESS_SCALE:
-            value = 1.0
-        else:
-            set_path(data, p.path, 1.0)  # the containers must exist in the raw table
-            value = get_path(spec, p.path)
-            if not isinstance(value, int | float) or isinstance(value, bool):
-                raise CalibrationError(f"{p.path}: {value!r} is not a number")
-        out.append(min(max(float(value), p.lower), p.upper))
-    return np.array(out)
+    """Start values: the rig file's for paths (as the frequency fit reads them), 1 for the
+    mass/stiffness scale, each clipped into its bounds."""
+    paths = [p for p in parameters if p.path != MASS_STIFFNESS_SCALE]
+    read = iter(_initial_values(data, paths) if paths else [])
+    return np.array([min(max(1.0, p.lower), p.upper) if p.path == MASS_STIFFNESS_SCALE
+                     else next(read) for p in parameters])
 
 
 def _build(table: dict, where: str = "calibration trial") -> Rig:
