@@ -6,7 +6,6 @@ import math
 from pathlib import Path
 
 from rubsim.atomic import write_text_atomic
-from rubsim.report.markdown import md_text
 from rubsim.plots.figures import save_figure
 from rubsim.plots.linear import plot_bode, plot_campbell
 from rubsim.plots.settling import plot_peak_force
@@ -17,6 +16,7 @@ from rubsim.plots.spectra import (
     plot_torsion_spectrum,
 )
 from rubsim.plots.time_domain import plot_contact_force, plot_orbit
+from rubsim.report.markdown import md_text
 from rubsim.study import findings as fnd
 from rubsim.study import reference as ref
 

@@ -13,7 +13,6 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-import scipy.sparse.linalg as spla
 
 from rubsim.analysis.static import (
     bearing_line_at,
