@@ -76,9 +76,16 @@ def _encoding(ds, time_chunk: int = TIME_CHUNK) -> dict:
 
 
 def write_netcdf4(ds, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
-    """Write a whole dataset as a compressed NetCDF4 file (time unlimited)."""
-    ds.to_netcdf(path, engine="h5netcdf", unlimited_dims=["time"],
-                 encoding=_encoding(ds, time_chunk))
+    """Write a whole dataset as a compressed NetCDF4 file (time unlimited).
+
+    The file is built in memory and then written with plain file I/O: a write that fails
+    (a full disk) raises OSError, whereas HDF5 failing to write its own file can crash the
+    process when its objects are freed (segmentation fault, h5py 3.16).
+    """
+    data = ds.to_netcdf(None, engine="h5netcdf", unlimited_dims=["time"],
+                        encoding=_encoding(ds, time_chunk))
+    with open(path, "wb") as f:
+        f.write(data)
 
 
 def _dataset(plan: RecordPlan, records: dict[str, np.ndarray], final: dict, attrs: dict):
