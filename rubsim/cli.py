@@ -386,7 +386,8 @@ def simulate(
     # long runs stream their records to --out as they go; short ones are saved once at the end
     stream_to = out if out is not None and options.n_steps > STREAM_MIN_STEPS else None
     try:
-        result = _run_with_progress(run_simulation, the_rig, options, previous, stream_to)
+        result = _run_with_progress(run_simulation, the_rig, options, previous, stream_to,
+                                    saved_to=out)
     except SimulationDiverged as err:
         sys.stderr.write(f"error: {err}\n")
         raise SystemExit(EXIT_DIVERGED) from None
@@ -424,12 +425,17 @@ def _save_result(result, out: Path | None) -> tuple[Path | None, OSError | None]
         return None, err  # OutputPathError; either way the summary must still be printed
 
 
-def _run_with_progress(run, rig, options, previous=None, out=None):
-    """Run with the phase and a progress bar on stderr when stderr is a terminal."""
+def _run_with_progress(run, rig, options, previous=None, out=None, saved_to=None):
+    """Run with the phase and a progress bar on stderr when stderr is a terminal.
+
+    ``out``: the file the records stream to; ``saved_to``: the file a short run is saved to
+    at the end (its free disk is checked first, too)."""
     from rubsim.simulation.budget import check_fits, cpu_note, estimate
 
     est = estimate(rig, options, streamed=out is not None)
     check_fits(est, out, options.record_every)
+    if saved_to is not None and out is None:  # a short run saved whole at the end: its disk
+        check_fits(estimate(rig, options, streamed=True), saved_to, options.record_every)
     if est.seconds > 30:
         sys.stderr.write(f"note: {cpu_note(est)}\n")
     if not sys.stderr.isatty():

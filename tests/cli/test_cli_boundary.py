@@ -342,3 +342,20 @@ def test_report_never_replaces_the_folder_holding_its_run(tmp_path, run_file):
     line = _one_error_line(runner.invoke(app, ["report", str(inside), "--out", str(rep)]))
     assert "inside --out" in line
     assert inside.read_bytes() == run_file.read_bytes()
+
+
+def test_short_run_larger_than_the_free_disk_refused_before_computing(tmp_path, monkeypatch,
+                                                                      no_computation):
+    """A short run (saved whole at the end, not streamed) is checked against the free disk
+    at --out too, before it runs (it used to run and then hit the full disk)."""
+    from rubsim.simulation import budget
+
+    class Tiny:
+        free = 200_000
+
+    monkeypatch.setattr(budget.shutil, "disk_usage", lambda path: Tiny)
+    res = runner.invoke(app, ["simulate", "two_disk", "--speed", "700", "--duration", "2",
+                              "--out", str(tmp_path / "r.nc")])
+    line = _one_error_line(res)
+    assert "results file will be about" in line and "free at" in line
+    assert not list(tmp_path.iterdir())
