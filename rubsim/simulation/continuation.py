@@ -105,6 +105,13 @@ def check_continuation(rig: Rig, fingerprint: str, previous, opts: RunOptions) -
             raise InputError(f"continue-from: the file has no valid {name}") from None
         if not math.isfinite(value):
             raise InputError(f"continue-from: {name} = {value} in the file is not finite")
+    if "final_speed" in attrs:  # NaN would pass the speed-change check below unseen
+        try:
+            value = float(attrs["final_speed"])
+        except (TypeError, ValueError):
+            raise InputError("continue-from: the file has no valid final_speed") from None
+        if not math.isfinite(value):
+            raise InputError(f"continue-from: final_speed = {value} in the file is not finite")
     if float(attrs["final_time"]) < 0:
         raise InputError("continue-from: final_time in the file is negative")
     for name in ("final_x", "final_v", "final_a"):

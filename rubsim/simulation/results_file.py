@@ -181,4 +181,6 @@ def check_continuable(ds: xr.Dataset, path: str | Path) -> None:
         except (TypeError, ValueError):
             value = math.nan
         if not math.isfinite(value):
-            raise ResultsFileError(f"{path}: its final state has {a} = {ds.attrs[a]!r}")
+            shown = value if isinstance(ds.attrs[a], (int, float, np.number)) else ds.attrs[a]
+            raise ResultsFileError(f"{path}: its final state has {a} = {shown!r}, not a "
+                                   "finite number; cannot continue from it")

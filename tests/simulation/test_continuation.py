@@ -45,6 +45,18 @@ def test_non_finite_saved_scalars_are_refused(rig, saved, name):
         simulate(rig, RunOptions(duration=0.01, speed_rpm=700), continue_from=bad)
 
 
+@pytest.mark.parametrize("value", [float("nan"), float("inf")])
+def test_non_finite_saved_speed_is_refused(rig, saved, value):
+    # before: a NaN final_speed passed the speed-change check (every comparison with NaN is
+    # false) and the run went on
+    bad = _tampered(saved, final_speed=value)
+    with pytest.raises(ValueError, match=f"final_speed = {value} in the file is not finite"):
+        simulate(rig, RunOptions(duration=0.01, speed_rpm=700), continue_from=bad)
+    with pytest.raises(ValueError, match="final_speed"):
+        simulate(rig, RunOptions(duration=0.01, speed_rpm=700, allow_speed_change=True),
+                 continue_from=bad)
+
+
 def test_non_finite_saved_state_names_the_dof(rig, saved):
     ds = saved.dataset.copy(deep=True)
     ds["final_v"].values[7] = np.inf
@@ -72,3 +84,14 @@ def test_speed_change_must_be_explicit(rig, saved):
     jump = simulate(rig, RunOptions(duration=0.01, speed_rpm=900, allow_speed_change=True),
                     continue_from=saved)
     assert jump.dataset["nominal_speed"].values[0] == pytest.approx(900 * np.pi / 30)
+
+
+def test_unreadable_final_time_is_a_sentence(saved):
+    # before: "its final state has final_time = np.float64(nan)" (a numpy repr, no reason)
+    from rubsim.simulation.results_file import check_continuable
+
+    ds = saved.dataset.copy(deep=True)
+    ds.attrs["final_time"] = np.float64("nan")
+    with pytest.raises(ValueError, match=r"r\.nc: its final state has final_time = nan, not a "
+                                         "finite number; cannot continue from it"):
+        check_continuable(ds, "r.nc")
