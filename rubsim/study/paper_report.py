@@ -190,12 +190,19 @@ def _comparison_section(rows: list[dict], scheme: str, opts) -> list[str]:
     return lines + [""]
 
 
+def force_off_2x(row: dict) -> bool:
+    """Whether the force ratio is outside ×2 of the paper's 0.05 (a misfit, as the RMS)."""
+    fr = row.get("force_ratio")
+    return fr is not None and not 0.5 <= fr / ref.FORCE_TO_LOAD <= 2.0
+
+
 def ratio_force(row: dict) -> str:
-    """The force ratio with its ratio to the paper's 0.05."""
+    """The force ratio with its ratio to the paper's 0.05 (**✘** outside ×2)."""
     fr = row["force_ratio"]
     if fr is None:
         return "–"
-    return f"{fr:.3g} ({fr / ref.FORCE_TO_LOAD:.2g}× the paper)"
+    text = f"{fr:.3g} ({fr / ref.FORCE_TO_LOAD:.2g}× the paper)"
+    return f"**{text} ✘**" if force_off_2x(row) else text
 
 
 def _findings_section(study, schemes: list[str]) -> list[str]:
@@ -234,6 +241,10 @@ def _summary_section(study, schemes, rig=None) -> list[str]:
             if e["ratio"] is not None and not e["within_2x"]:
                 misfits.append(f"{label} at {row['speed_rpm']:g} rpm ({e['ratio']:.3g}× the "
                                "paper)")
+        if force_off_2x(row):
+            misfits.append(f"force ratio at {row['speed_rpm']:g} rpm "
+                           f"({row['force_ratio'] / ref.FORCE_TO_LOAD:.3g}× the paper's "
+                           f"{ref.FORCE_TO_LOAD:g})")
     lines = ["## What is reproduced and what is not", ""]
     lines.append(f"- **Reproduced** ({len(held)} of {len(lead['findings'])} findings, "
                  f"{schemes[0]} contact): " + ("; ".join(

@@ -18,7 +18,9 @@ def _study():
              "why_not": "steady from 0.2 s"},
         ],
         "comparison": [{"speed_rpm": 1090.0, "housing_rms_um": fine,
-                        "torsional_rms_urad": ratio}],
+                        "torsional_rms_urad": ratio, "force_ratio": 0.154},
+                       {"speed_rpm": 700.0, "housing_rms_um": fine,
+                        "torsional_rms_urad": fine, "force_ratio": 0.0388}],
     }
     return SimpleNamespace(schemes={"implicit": lead})
 
@@ -37,3 +39,14 @@ def test_summary_lists_misses_misfits_and_the_rigs_known_limits():
 def test_summary_without_notes_has_no_known_limits_line():
     text = "\n".join(_summary_section(_study(), ["implicit"], SimpleNamespace(notes={})))
     assert "Known limits" not in text
+
+
+def test_force_ratio_outside_2x_is_a_misfit_like_the_rms():
+    # before: 0.154 was printed as "3.1× the paper" but neither flagged nor in the summary
+    from rubsim.study.paper_report import ratio_force
+
+    text = "\n".join(_summary_section(_study(), ["implicit"], SimpleNamespace(notes={})))
+    assert "force ratio at 1090 rpm (3.08× the paper's 0.05)" in text
+    assert "force ratio at 700" not in text  # 0.78×: within ×2
+    assert ratio_force({"force_ratio": 0.154}).endswith("✘**")
+    assert "✘" not in ratio_force({"force_ratio": 0.0388})
