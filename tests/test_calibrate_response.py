@@ -208,7 +208,7 @@ def test_pool_gives_the_serial_numbers_and_force_and_orbit_ratio_are_what_they_s
         rub = simulate(rig, plan.options(3500, True))
         base = simulate(rig, plan.options(3500, False))
     assert pooled == pytest.approx(serial, rel=1e-12)
-    load = np.mean(support_reactions(rig))
+    load = np.max(np.abs(support_reactions(rig)))  # the more loaded bearing, as the study
     assert serial[0] == pytest.approx(peak_normal_force(rub, 0.1) / load, rel=1e-12)
     assert serial[1] == pytest.approx(orbit_size(rub, "bearing2", 0.1)
                                       / orbit_size(base, "bearing2", 0.1), rel=1e-12)

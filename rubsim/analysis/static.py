@@ -139,6 +139,13 @@ def support_reactions(rig: Rig) -> np.ndarray:
     return np.array([residual[5 * b.node + 1] for b in rig.bearings])
 
 
+def reference_bearing_load(rig: Rig) -> float:
+    """The static load of the more loaded bearing, N: the denominator of the seed paper's
+    "contact force about 0.05 of the static bearing load" (one definition for the study and
+    for calibration targets)."""
+    return float(np.max(np.abs(support_reactions(rig))))
+
+
 @dataclass(frozen=True)
 class StaticResult:
     """Static deflection under weight.

@@ -201,9 +201,9 @@ def _run_job(job: tuple) -> tuple[dict, list[str], str]:
 
 
 def _static_load(rig: Rig) -> float:
-    from rubsim.analysis.static import support_reactions
+    from rubsim.analysis.static import reference_bearing_load
 
-    return float(np.mean(support_reactions(rig)))
+    return reference_bearing_load(rig)
 
 
 @dataclass

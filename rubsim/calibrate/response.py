@@ -13,8 +13,9 @@ of a :class:`rubsim.simulation.results.SimulationResult`:
     Mean number of contact events per rubbing arc (events closer than half a revolution are
     one arc; :func:`rubsim.signal.contact_stats.contact_statistics`); 0 without contact.
 ``force_ratio``
-    Largest normal contact force over the mean static bearing load (the rigid-pin
-    reactions of the rotor's weight, :func:`rubsim.analysis.static.support_reactions`).
+    Largest normal contact force over the static load of the more loaded bearing (the
+    rigid-pin reactions of the rotor's weight,
+    :func:`rubsim.analysis.static.reference_bearing_load`; the study uses the same).
 ``orbit_ratio``
     Peak-to-peak orbit size at a station with rub over without, the larger of the x and y
     peak-to-peak values of each run (probe: the station label).

@@ -147,7 +147,7 @@ def _comparison(speed, scheme, rub, base, table, opts, linear) -> dict:
     contact_station = str(rub.dataset.attrs.get("contact_station") or "seal")
     stats = fnd.contact_stats(rub, opts.settle)
     peak = float(rub.after(opts.settle)["normal_force"].max())
-    load = max(linear["bearing_loads_n"]) if linear["bearing_loads_n"] else math.nan
+    load = linear.get("reference_bearing_load_n", math.nan)
     settling = fnd.settling(rub)
     torsion = table.get(f"torsion_rms_{contact_station}")
     housing = table.get("housing_disp_rms_x_housing")
@@ -305,7 +305,11 @@ def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
     """Torsional and housing natural frequencies (and where Newmark shows them), bearing
     loads, and the explicit-contact stability of the seal stiffness."""
     from rubsim.analysis.modal import modal
-    from rubsim.analysis.static import seal_interference, support_reactions
+    from rubsim.analysis.static import (
+        reference_bearing_load,
+        seal_interference,
+        support_reactions,
+    )
     from rubsim.assembly import assemble
     from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
     from rubsim.simulation.run import contact_spec
@@ -322,6 +326,7 @@ def linear_analyses(rig, speeds_rpm, dt: float) -> dict:
         "housing_x_hz": hx,
         "housing_x_apparent_hz": newmark_apparent_frequency(hx, dt) if math.isfinite(hx) else hx,
         "bearing_loads_n": [float(abs(v)) for v in support_reactions(rig)],
+        "reference_bearing_load_n": reference_bearing_load(rig),
     }
     if rig.contact is not None:
         out["seal_static"] = [

@@ -202,3 +202,14 @@ def test_film_equilibrium_bearing_line_is_the_bearing_centres():
 def test_bad_static_state_named():
     with pytest.raises(ValueError, match="static_state 'sagging'"):
         static_deflection(rig_with_seal(), 10.0, "sagging")
+
+
+def test_reference_bearing_load_is_the_more_loaded_pin_reaction():
+    """Force ratios (study and calibration) divide by the larger of the rigid-pin reactions."""
+    from rubsim.analysis.static import reference_bearing_load, support_reactions
+    from rubsim.config.loader import load_rig
+
+    rig = load_rig("modarot")
+    loads = np.abs(support_reactions(rig))
+    assert reference_bearing_load(rig) == max(loads)
+    assert reference_bearing_load(rig) > loads.sum() / 2  # modarot is not symmetric
