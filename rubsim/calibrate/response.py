@@ -21,9 +21,9 @@ of a :class:`rubsim.simulation.results.SimulationResult`:
     peak-to-peak values of each run (probe: the station label).
 ``settling_time``
     Time (from the start of the run, s) after which the largest normal force of every
-    complete revolution stays within ``STEADY_BAND`` of its final level (the mean over the last
-    ``STEADY_TAIL_S`` seconds); ``nan`` when the last complete revolution is still outside the
-    band (not settled within the run) or when there is no contact.
+    complete revolution stays within ±10 % of its quasi-steady level: the study's rule,
+    :func:`rubsim.study.findings.settling` (one rule for both); ``nan`` when it does not settle
+    within the run or there is no contact.
 """
 
 from __future__ import annotations
@@ -38,11 +38,10 @@ from rubsim.calibrate.frequencies import CalibrationError
 from rubsim.dofs import HOUSING_DOF
 from rubsim.signal.contact_stats import contact_statistics
 from rubsim.simulation.results import SimulationResult
+from rubsim.study.findings import per_revolution_peaks, settling
 
 __all__ = [
     "RESPONSE_KINDS",
-    "STEADY_BAND",
-    "STEADY_TAIL_S",
     "ResponseTarget",
     "contacts_per_arc",
     "orbit_size",
@@ -57,10 +56,6 @@ ResponseKind = Literal["rms", "contacts_per_arc", "force_ratio", "orbit_ratio",
                        "settling_time"]
 RESPONSE_KINDS: tuple[str, ...] = ("rms", "contacts_per_arc", "force_ratio", "orbit_ratio",
                                    "settling_time")
-#: Relative band around the final per-revolution peak force that counts as settled.
-STEADY_BAND = 0.1
-#: Seconds at the end of a run whose mean per-revolution peak force is the final level.
-STEADY_TAIL_S = 2.0
 _NEEDS_PROBE = {"rms", "orbit_ratio"}
 
 
@@ -201,50 +196,9 @@ def orbit_size(result: SimulationResult, station: str, settle: float) -> float:
     return float(max(np.ptp(ds.sel(axis=a).values) for a in ("x", "y")))
 
 
-def per_revolution_peaks(result: SimulationResult) -> tuple[np.ndarray, np.ndarray]:
-    """Largest normal force in each *complete* revolution and the revolution's start time.
-
-    Returns
-    -------
-    start_s, peak_n : numpy.ndarray
-    """
-    angle = result.dataset["shaft_angle"].values
-    force = result.dataset["normal_force"].values
-    rev = np.floor((angle - angle[0]) / (2.0 * np.pi)).astype(int)
-    starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
-    peaks = np.maximum.reduceat(force, starts)
-    # the last revolution is partial unless the record ends exactly on a boundary
-    return result.time[starts][:-1], peaks[:-1]
-
-
-def settling_time(result: SimulationResult, band: float = STEADY_BAND,
-                  tail_s: float = STEADY_TAIL_S) -> float:
-    """When the per-revolution peak force settles within ``band`` of its final level, s.
-
-    Parameters
-    ----------
-    result : SimulationResult
-    band : float
-        Relative half-width of the band (0.1: ±10 %).
-    tail_s : float
-        The final level is the mean peak over revolutions starting in the last ``tail_s``.
-
-    Returns
-    -------
-    float
-        Start time of the first revolution after the last one outside the band; ``nan``
-        when the last complete revolution is outside (not settled within the run) or there
-        is no contact.
-    """
-    t, peaks = per_revolution_peaks(result)
-    if t.size < 2:
-        return float("nan")
-    final = float(np.mean(peaks[t >= t[-1] - tail_s]))
-    if final <= 0.0:
-        return float("nan")
-    outside = np.flatnonzero(np.abs(peaks - final) > band * final)
-    if outside.size == 0:
-        return float(t[0])
-    if outside[-1] == t.size - 1:
-        return float("nan")
-    return float(t[outside[-1] + 1])
+def settling_time(result: SimulationResult) -> float:
+    """When the per-revolution peak force settles, s, by the study's rule
+    (:func:`rubsim.study.findings.settling`); ``nan`` when it does not settle within the run
+    or there is no contact."""
+    t = settling(result).time_s
+    return math.nan if t is None else float(t)
