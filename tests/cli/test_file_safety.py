@@ -279,17 +279,17 @@ def test_save_with_fallback_writes_beside_on_a_full_disk(tmp_path, monkeypatch):
 
 _KILLED_SIMULATE = """
 import sys, time
-import xarray as xr
+import rubsim.simulation.writer as writer
 from rubsim.cli import app
 
-real = xr.Dataset.to_netcdf
+real = writer.write_netcdf4
 
-def slow(self, path, *args, **kwargs):
-    real(self, path, *args, **kwargs)
+def slow(ds, path, *args, **kwargs):
+    real(ds, path, *args, **kwargs)
     print(path, flush=True)
     time.sleep(30)
 
-xr.Dataset.to_netcdf = slow
+writer.write_netcdf4 = slow
 app(["simulate", "two_disk", "--speed", "700", "--duration", "0.05", "--out", sys.argv[1]])
 """
 
