@@ -429,8 +429,10 @@ def atomic_dir(path: str | Path) -> Iterator[Path]:
         yield staging
         os.chmod(staging, 0o777 & ~_umask())
         _swap_in(staging, target, pid)
-    except BaseException:
+    except BaseException as err:
         _remove(staging)
+        if isinstance(err, OSError) and err.filename is None:  # say which folder failed
+            err.filename = os.fspath(path)
         raise
     finally:
         _unregister(staging)

@@ -87,8 +87,14 @@ def _save_figure(fig, path: Path) -> None:
     """Write a figure completely or not at all (format from the suffix)."""
     from rubsim.atomic import atomic_path
 
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=path.suffix.lower().lstrip("."), dpi=120, bbox_inches="tight")
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format=path.suffix.lower().lstrip("."), dpi=120,
+                        bbox_inches="tight")
+    except OSError as err:  # a full disk: the message names the figure, not only the reason
+        if err.filename is None:
+            err.filename = os.fspath(path)
+        raise
 
 
 def _check_modes(modes: int, rig) -> None:

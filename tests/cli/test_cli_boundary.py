@@ -236,6 +236,7 @@ def test_full_disk_during_a_report_is_one_line_and_no_debris(tmp_path, monkeypat
     monkeypatch.setattr(writer, "save_figure", full)
     line = _one_error_line(runner.invoke(app, ["report", str(run_file), "--out", str(rep)]))
     assert "No space left on device" in line
+    assert str(rep) in line  # which destination failed (it was a bare "error: No space ...")
     assert {p.name: p.read_bytes() for p in rep.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
 
@@ -358,4 +359,19 @@ def test_short_run_larger_than_the_free_disk_refused_before_computing(tmp_path, 
                               "--out", str(tmp_path / "r.nc")])
     line = _one_error_line(res)
     assert "results file will be about" in line and "free at" in line
+    assert not list(tmp_path.iterdir())
+
+
+def test_full_disk_while_saving_a_plot_names_the_file(tmp_path, monkeypatch):
+    """A figure write refused by the system: one line naming the --plot file, no debris."""
+    from matplotlib.figure import Figure
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", full)
+    plot = tmp_path / "c.png"
+    line = _one_error_line(runner.invoke(app, ["campbell", "two_disk", "--speeds", "300:900:3",
+                                               "--plot", str(plot)]))
+    assert line == f"error: {plot}: No space left on device"
     assert not list(tmp_path.iterdir())
