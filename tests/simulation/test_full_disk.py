@@ -30,7 +30,7 @@ SCRIPT = textwrap.dedent(
 def test_full_disk_raises_oserror_without_crash(tmp_path):
     # before: HDF5 failed inside its own file writes and the process died with SIGSEGV
     done = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path)], capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=120, check=False)
     assert done.returncode == 0, done.stderr[-2000:]
     assert "OSError 27" in done.stdout  # EFBIG, what a full disk (ENOSPC) looks like here
     assert "files []" in done.stdout
