@@ -151,8 +151,14 @@ class FileSink:
             self.time_chunk = records["time"].size
         path = self.folder / f"{len(self.segments):06d}.nc"
         tmp = path.with_suffix(".tmp")
-        write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
-        os.replace(tmp, path)
+        try:
+            write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+            os.replace(tmp, path)
+        except OSError as err:  # a full disk: no half-written segment; say where the rest is
+            tmp.unlink(missing_ok=True)
+            raise OSError(err.errno, f"{err.strerror or err}; the run's records so far are kept "
+                          f"in {self.folder} (--continue-from it carries on)",
+                          os.fspath(path)) from None
         self.segments.append(path)
 
     def finish(self, final: dict, attrs: dict) -> Path:

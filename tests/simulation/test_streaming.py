@@ -135,3 +135,32 @@ def test_a_second_writer_of_the_same_target_keeps_its_own_segments(rig, tmp_path
     assert res.dataset.attrs["complete"] == 1
     assert (other / "000000.nc").read_bytes() == b"theirs"
     assert not (tmp_path / f"{other.name}.{os.getpid()}").exists()
+
+
+def test_full_disk_mid_stream_names_the_segment_and_leaves_the_finished_ones(rig, tmp_path,
+                                                                           monkeypatch):
+    """The third segment hits a full disk: OSError naming it and where the records are; the
+    finished segments stay readable and no half-written segment (``.tmp``) is left."""
+    import errno
+
+    from rubsim.simulation import writer
+
+    monkeypatch.setattr(run_module, "_CHUNK_STEPS", 1000)
+    real = writer.write_netcdf4
+
+    def third_fails(ds, path, *args, **kwargs):
+        if Path(path).name.startswith("000002"):
+            Path(path).write_bytes(b"")  # what a refused write leaves behind
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(ds, path, *args, **kwargs)
+
+    monkeypatch.setattr(writer, "write_netcdf4", third_fails)
+    target = tmp_path / "run.nc"
+    with pytest.raises(OSError) as err:
+        simulate(rig, RunOptions(duration=0.45, speed_rpm=700, dt=1e-4), out=target)
+    folder = partial_path(target)
+    assert err.value.errno == errno.ENOSPC
+    assert err.value.filename == str(folder / "000002.nc")
+    assert f"kept in {folder}" in err.value.strerror
+    assert sorted(p.name for p in folder.iterdir()) == ["000000.nc", "000001.nc", "writer.pid"]
+    assert SimulationResult.load(folder).time[-1] == pytest.approx(0.2)
