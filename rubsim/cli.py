@@ -333,7 +333,8 @@ def simulate(
         bool, typer.Option("--summary-json", help="Print the run's summary as one JSON object.")
     ] = False,
     record_every: Annotated[
-        int, typer.Option("--record-every", help="Keep every N-th step (default 1: all).")
+        int, typer.Option("--record-every", parser=WHOLE_NUMBER,
+                          help="Keep every N-th step (default 1: all).")
     ] = 1,
     record: Annotated[
         str, typer.Option("--record", help="Probe groups: all, or some of rotor,torsion,"

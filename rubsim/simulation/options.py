@@ -126,6 +126,9 @@ class RunOptions:
             )
         if self.record_every < 1:
             raise InputError("record_every: must be >= 1")
+        if self.record_every > self.n_steps:  # (a huge N also overflowed the step loop)
+            raise InputError(f"record_every: {self.record_every} is more than the run's "
+                             f"{self.n_steps} steps (duration / dt)")
         if not self.record or any(g not in RECORD_GROUPS for g in self.record):
             raise InputError(f"record: probe groups are {', '.join(RECORD_GROUPS)}")
         for name, allowed in (("contact_scheme", ("implicit", "explicit")),

@@ -375,3 +375,12 @@ def test_full_disk_while_saving_a_plot_names_the_file(tmp_path, monkeypatch):
                                                "--plot", str(plot)]))
     assert line == f"error: {plot}: No space left on device"
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("value", ["2.5", "100000000000000000000"])
+def test_record_every_mistakes_are_one_line_naming_the_option(value, no_computation):
+    # before: a typer message for 2.5, an internal error (OverflowError) for 1e20
+    line = _one_error_line(runner.invoke(app, ["simulate", "two_disk", "--speed", "700",
+                                               "--duration", "0.1", "--record-every", value]))
+    assert "record-every" in line or "record_every" in line
+    assert "Invalid value" not in line

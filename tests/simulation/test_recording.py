@@ -65,3 +65,13 @@ def test_no_probe_velocity_but_the_drive_speed_is_kept(rig):
                  for name, dims in plan.variables().items() if len(dims) > 1)
     n_scalar = sum(1 for dims in plan.variables().values() if len(dims) == 1)
     assert plan.bytes_per_record() == 8 + 4 * n_disp + 8 * (n_scalar - 1) + 1
+
+
+def test_record_every_beyond_the_run_is_refused_in_one_line():
+    # before: --record-every 1e20 passed and the step loop failed with OverflowError
+    for every in (10**20, 1001):
+        with pytest.raises(ValueError, match=rf"^record_every: {every} is more than the "
+                                             r"run's 1000 steps \(duration / dt\)$"):
+            RunOptions(duration=0.1, speed_rpm=700, dt=1e-4, record_every=every)
+    assert RunOptions(duration=0.1, speed_rpm=700, dt=1e-4, record_every=1000).record_every \
+        == 1000
