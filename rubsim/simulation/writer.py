@@ -6,10 +6,11 @@ unlimited time dimension and compressed (shuffle + zlib level 4).
 A streamed run never holds more than one chunk of steps in memory and never half-writes the
 target. Each chunk of steps becomes one complete segment file, ``NAME.partial/000042.nc``
 (written under a temporary name and renamed), holding that chunk's records and the state it
-ends in (``complete = 0``). When the run ends the segments are joined into the target: each
-segment is one HDF5 chunk of the target, copied as compressed bytes (no recompression), into a
-temporary file beside the target that is flushed to disk and renamed over it; the segments
-are then removed. A run killed midway, even by SIGKILL, leaves ``NAME.partial/`` with every
+ends in (``complete = 0``). The first segment of each length is written through xarray; the
+next ones of that length are copies of it with the records, final state and attributes
+replaced through h5py (same layout, no per-variable metadata work). When the run ends the
+segments are joined with h5py into a temporary file beside the target that is flushed to disk
+and renamed over it; the segments are then removed. A run killed midway, even by SIGKILL, leaves ``NAME.partial/`` with every
 finished segment readable: :meth:`SimulationResult.load` reads the folder as one run, and
 ``--continue-from`` it carries on from its last segment.
 """
@@ -132,6 +133,7 @@ class FileSink:
         self.folder = partial_path(self.target)
         self.segments: list[Path] = []
         self.time_chunk = 0
+        self._templates: dict[int, Path] = {}  # records per segment -> segment to copy
 
     def append(self, records: dict[str, np.ndarray], final: dict, attrs: dict) -> None:
         """Write one chunk with the state it ends in as a complete segment file."""
@@ -144,8 +146,13 @@ class FileSink:
             self.time_chunk = records["time"].size
         path = self.folder / f"{len(self.segments):06d}.nc"
         tmp = path.with_suffix(".tmp")
-        write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+        template = self._templates.get(records["time"].size)
+        if template is None or not _rewrite_segment(template, tmp, records, final, attrs):
+            write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+            template = None
         os.replace(tmp, path)
+        if template is None:  # the first segment of its length: the next ones copy it
+            self._templates[records["time"].size] = path
         self.segments.append(path)
 
     def finish(self, final: dict, attrs: dict) -> Path:
@@ -189,30 +196,71 @@ def segment_files(folder: str | Path) -> list[Path]:
     return sorted(Path(folder).glob(SEGMENT_GLOB))
 
 
+def _rewrite_segment(template: Path, out: Path, records: dict[str, np.ndarray], final: dict,
+                     attrs: dict) -> bool:
+    """Write a full segment as a copy of the first one with every record, final state and
+    attribute replaced, through h5py (the layout, dtypes and filters are the template's);
+    returns False, leaving nothing, when the chunk does not fit the template exactly."""
+    import h5py
+
+    shutil.copyfile(template, out)
+    try:
+        with h5py.File(out, "r+") as f:
+            values = {**records, **{k: v[1] for k, v in final.items()}}
+            written = {n for n, d in f.items() if isinstance(d, h5py.Dataset)
+                       and (d.maxshape.count(None) or n in final)}
+            if written != set(values) or set(attrs) != {k for k in f.attrs
+                                                        if not k.startswith("_")}:
+                raise ValueError("not the template's variables or attributes")
+            for name in written:
+                data = np.asarray(values[name])
+                if data.shape != f[name].shape:
+                    raise ValueError(f"{name}: not the template's shape")
+                f[name].write_direct(np.ascontiguousarray(data, dtype=f[name].dtype))
+            for key, value in attrs.items():
+                old = f.attrs.get_id(key)
+                if old.dtype.kind == "O" and isinstance(value, str):  # variable-length text
+                    f.attrs.create(key, value, dtype=old.dtype)
+                    continue
+                value = np.asarray(value)
+                if (old.dtype.kind in "SUO" or value.dtype.kind != old.dtype.kind
+                        or value.size != int(np.prod(old.shape))):
+                    raise ValueError(f"{key}: not the template's attribute type")
+                f.attrs.create(key, value.reshape(old.shape), dtype=old.dtype)
+    except (ValueError, TypeError, KeyError):
+        out.unlink()
+        return False
+    return True
+
+
 def join_segments(segments: list[Path], out: str | Path) -> None:
     """Join segment files (equal chunk lengths but the last) into one NetCDF4 file.
 
-    A full segment holds exactly one HDF5 chunk per channel of each variable: the compressed
-    bytes are copied unchanged. The last, shorter segment is written through the filters.
+    A segment as long as the first one holds exactly one HDF5 chunk per channel of each
+    variable: its compressed bytes are copied unchanged. The others are written through the
+    filters (a run's first segment holds one record more, its initial state, so usually
+    every later segment is). The join works on the HDF5 datasets directly (h5py): every dataset with an unlimited
+    axis — the time dimension, its coordinate and the records — is resized together, so
+    the file reads as NetCDF4 like the segments.
     """
-    import h5netcdf
+    import h5py
 
     shutil.copyfile(segments[0], out)
     if len(segments) == 1:
         return
-    with h5netcdf.File(out, "a") as f:
-        timed = [n for n, v in f.variables.items() if "time" in v.dimensions]
-        chunk = f.variables["time"].shape[0]
+    with h5py.File(out, "r+") as f:
+        timed = {n: d.maxshape.index(None) for n, d in f.items()
+                 if isinstance(d, h5py.Dataset) and None in d.maxshape}
+        chunk = f["time"].shape[0]
         start = chunk
         for seg in segments[1:]:
-            with h5netcdf.File(seg, "r") as s:
-                n = s.variables["time"].shape[0]
-                f.resize_dimension("time", start + n)
-                for name in timed:
-                    src, dst = s.variables[name], f.variables[name]
-                    axis = src.dimensions.index("time")
+            with h5py.File(seg, "r") as s:
+                n = s["time"].shape[0]
+                for name, axis in timed.items():
+                    src, dst = s[name], f[name]
+                    dst.resize(start + n, axis=axis)
                     if n == chunk:
-                        sid, did = src._h5ds.id, dst._h5ds.id
+                        sid, did = src.id, dst.id
                         for i in range(sid.get_num_chunks()):
                             at = sid.get_chunk_info(i).chunk_offset
                             mask, data = sid.read_direct_chunk(at)
@@ -222,8 +270,9 @@ def join_segments(segments: list[Path], out: str | Path) -> None:
                         index = tuple(slice(start, start + n) if i == axis else slice(None)
                                       for i in range(src.ndim))
                         dst[index] = src[...]
-                for name, var in s.variables.items():
-                    if "time" not in var.dimensions and name.startswith("final_"):
-                        f.variables[name][...] = var[...]
-                f.attrs.update({k: s.attrs[k] for k in s.attrs})
+                for name, var in s.items():
+                    if name.startswith("final_") and name not in timed:
+                        f[name][...] = var[...]
+                for key in s.attrs:
+                    f.attrs.create(key, s.attrs[key], dtype=s.attrs.get_id(key).dtype)
                 start += n

@@ -135,3 +135,30 @@ def test_a_second_writer_of_the_same_target_keeps_its_own_segments(rig, tmp_path
     assert res.dataset.attrs["complete"] == 1
     assert (other / "000000.nc").read_bytes() == b"theirs"
     assert not (tmp_path / f"{other.name}.{os.getpid()}").exists()
+
+
+def test_a_segment_that_does_not_fit_its_template_is_written_whole(tmp_path):
+    """A copied segment is used only when every variable and attribute matches the template:
+    otherwise nothing is left and the caller writes it through xarray."""
+    import xarray as xr
+
+    from rubsim.simulation.writer import _rewrite_segment, write_netcdf4
+
+    template = tmp_path / "t.nc"
+    ds = xr.Dataset({"x": (("time",), np.arange(4.0)), "final_x": (("dof",), np.zeros(2))},
+                    coords={"time": np.arange(4.0)}, attrs={"rig": "a", "n": 1})
+    write_netcdf4(ds, template)
+    out = tmp_path / "o.nc"
+    final = {"final_x": (("dof",), np.ones(2), {})}
+    records = {"time": np.arange(4.0) + 4, "x": np.arange(4.0) * 2}
+    assert _rewrite_segment(template, out, records, final, {"rig": "bb", "n": 2})
+    with xr.open_dataset(out, engine="h5netcdf") as got:
+        np.testing.assert_array_equal(got["x"].values, records["x"])
+        np.testing.assert_array_equal(got["final_x"].values, [1.0, 1.0])
+        assert got.attrs["rig"] == "bb" and got.attrs["n"] == 2
+    for attrs in ({"rig": "a"}, {"rig": "a", "n": 1.5}, {"rig": "a", "n": 1, "m": 0}):
+        assert not _rewrite_segment(template, out, records, final, attrs)
+        assert not out.exists()
+    assert not _rewrite_segment(template, out, {**records, "x": np.arange(5.0)}, final,
+                                {"rig": "a", "n": 1})
+    assert not out.exists()
