@@ -219,7 +219,9 @@ def _study_pair(job: tuple) -> dict:
     row = _comparison(speed, scheme, rub, base, {s.key: s for s in table}, opts, linear)
     found = [asdict(f) for f in _check_all(speed, scheme, rub, base, table, row, opts, linear)]
     t2 = wallclock.perf_counter()
-    figures = draw_speed_figures(Path(out_dir), speed, scheme, rub, base, linear, opts)
+    # The leading scheme gets every figure; another scheme those its findings are read on.
+    only = None if scheme == opts.contact_scheme else {n for f in found for n in f["figures"]}
+    figures = draw_speed_figures(Path(out_dir), speed, scheme, rub, base, linear, opts, only)
     t3 = wallclock.perf_counter()
     return {"speed": speed, "scheme": scheme, "row": row, "findings": found,
             "summaries": {"rub": s_rub, "no_rub": s_base}, "figures": figures,

@@ -49,15 +49,21 @@ def draw_linear_figures(out: Path, linear: dict) -> Figures:
 
 
 def draw_speed_figures(out: Path, speed: float, scheme: str, rub, base, linear: dict,
-                       opts) -> Figures:
-    """The figures of one speed and scheme (the paper's Figs. 4-22 and the peak force)."""
+                       opts, only: set[str] | None = None) -> Figures:
+    """The figures of one speed and scheme (the paper's Figs. 4-22 and the peak force).
+
+    ``only``: draw just these files (the figures the findings of a scheme are read on).
+    """
     s = opts.settle
     name = lambda stem: fnd.figure_file(stem, speed, scheme)
     tors = linear["torsional_apparent_hz"]
     housing = linear["housing_hz"]
     items: Figures = []
 
-    def save(stem, fig, caption):
+    def save(stem, draw, caption):
+        if only is not None and name(stem) not in only:
+            return
+        fig = draw()
         for ax in fig.axes:  # minor tick labels of the log axes cost half the drawing time
             ax.minorticks_off()
         save_figure(fig, out / name(stem))
@@ -65,26 +71,28 @@ def draw_speed_figures(out: Path, speed: float, scheme: str, rub, base, linear: 
 
     for st, what in (("bearing1", "bearing 1"), ("bearing2", "bearing 2"),
                      ("seal", "the rubbing node")):
-        save(f"orbit_{st}", plot_orbit(rub, st, baseline=base, settle=s),
+        save(f"orbit_{st}", lambda st=st: plot_orbit(rub, st, baseline=base, settle=s),
              f"Orbit at {what}, with and without rub")
     for axis, word in (("y", "vertical"), ("x", "horizontal")):
-        save(f"spectrum_bearing2_{axis}", plot_spectrum(rub, "bearing2", axis, baseline=base,
-                                                         settle=s),
+        save(f"spectrum_bearing2_{axis}",
+             lambda axis=axis: plot_spectrum(rub, "bearing2", axis, baseline=base, settle=s),
              f"Shaft vibration spectrum at bearing 2, {word}")
-    save("contact_force", plot_contact_force(rub, settle=s),
+    save("contact_force", lambda: plot_contact_force(rub, settle=s),
          "Close-up of the normal contact force")
-    save("peak_force", plot_peak_force(rub, settle=s),
+    save("peak_force", lambda: plot_peak_force(rub, settle=s),
          "Peak normal force of every revolution over the whole run, with the ±10 % band of "
          "the quasi-steady level (backs the settling statements)")
-    save("contact_spectrum", plot_contact_force_spectrum(rub, settle=s),
+    save("contact_spectrum", lambda: plot_contact_force_spectrum(rub, settle=s),
          "Spectrum of the normal contact force")
     if housing:
-        save("housing", plot_housing_spectrum(rub, "x", settle=s, natural_frequencies=housing,
-                                              fmax=max(housing) * 4),
+        save("housing", lambda: plot_housing_spectrum(rub, "x", settle=s,
+                                                      natural_frequencies=housing,
+                                                      fmax=max(housing) * 4),
              "Spectrum of the housing's horizontal displacement")
     if tors:
-        save("torsion", plot_torsion_spectrum(rub, "seal", baseline=base, settle=s,
-                                              natural_frequencies=tors, fmax=1.3 * max(tors)),
+        save("torsion", lambda: plot_torsion_spectrum(rub, "seal", baseline=base, settle=s,
+                                                      natural_frequencies=tors,
+                                                      fmax=1.3 * max(tors)),
              "Torsional vibration spectrum at the rubbing node; the modes are marked at their "
              "Newmark-apparent frequencies f' = atan(π f dt)/(π dt)")
     return items
@@ -294,6 +302,9 @@ def write_study_report(out: Path, study, figures: dict, linear_figs: Figures, ri
     for scheme in schemes:
         for speed in opts.speeds_rpm:
             lines += [f"## {speed:g} rpm, {scheme} contact", ""]
+            if scheme != opts.contact_scheme:
+                lines += [f"The figures its findings are read on (all of them are drawn for "
+                          f"the {opts.contact_scheme} contact).", ""]
             lines += [f"**{c}**\n\n![{c}]({n})\n" for n, c in figures[(speed, scheme)]]
     advice = sorted({w for run in study.runs.values() for r in run.values()
                      for w in r.get("warnings", [])})

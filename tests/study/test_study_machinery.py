@@ -27,10 +27,14 @@ def test_short_study_writes_report_tables_and_figures(tmp_path):
     assert "The paper's findings, checked" in report
     for speed in ("700", "1090"):
         assert f"## {speed} rpm, implicit contact" in report
+        assert (tmp_path / f"orbit_bearing2_{speed}rpm.png").stat().st_size > 1000
+        assert (tmp_path / f"contact_spectrum_{speed}rpm.png").is_file()
         for tail in ("", "_explicit"):
-            assert (tmp_path / f"orbit_bearing2_{speed}rpm{tail}.png").stat().st_size > 1000
             assert (tmp_path / f"peak_force_{speed}rpm{tail}.png").is_file()
             assert (tmp_path / "runs" / f"rub_{speed}rpm{tail}.nc").is_file()
+    # the explicit contact draws exactly the figures its findings are read on
+    named = {n for f in study.schemes["explicit"]["findings"] for n in f["figures"]}
+    assert {p.name for p in tmp_path.glob("*_explicit.png")} == named
     data = json.loads((tmp_path / "study.json").read_text())
     assert [row["speed_rpm"] for row in data["comparison"]] == [700.0, 1090.0]
     assert set(data["schemes"]) == {"implicit", "explicit"}
