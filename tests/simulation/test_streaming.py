@@ -154,7 +154,16 @@ def test_full_disk_mid_stream_names_the_segment_and_leaves_the_finished_ones(rig
             raise OSError(errno.ENOSPC, "No space left on device")
         real(ds, path, *args, **kwargs)
 
+    real_copy = writer._rewrite_segment
+
+    def third_copy_fails(template, out, *args):
+        if Path(out).name.startswith("000002"):
+            Path(out).write_bytes(b"")
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_copy(template, out, *args)
+
     monkeypatch.setattr(writer, "write_netcdf4", third_fails)
+    monkeypatch.setattr(writer, "_rewrite_segment", third_copy_fails)
     target = tmp_path / "run.nc"
     with pytest.raises(OSError) as err:
         simulate(rig, RunOptions(duration=0.45, speed_rpm=700, dt=1e-4), out=target)
@@ -164,3 +173,30 @@ def test_full_disk_mid_stream_names_the_segment_and_leaves_the_finished_ones(rig
     assert f"kept in {folder}" in err.value.strerror
     assert sorted(p.name for p in folder.iterdir()) == ["000000.nc", "000001.nc", "writer.pid"]
     assert SimulationResult.load(folder).time[-1] == pytest.approx(0.2)
+
+
+def test_a_segment_that_does_not_fit_its_template_is_written_whole(tmp_path):
+    """A copied segment is used only when every variable and attribute matches the template:
+    otherwise nothing is left and the caller writes it through xarray."""
+    import xarray as xr
+
+    from rubsim.simulation.writer import _rewrite_segment, write_netcdf4
+
+    template = tmp_path / "t.nc"
+    ds = xr.Dataset({"x": (("time",), np.arange(4.0)), "final_x": (("dof",), np.zeros(2))},
+                    coords={"time": np.arange(4.0)}, attrs={"rig": "a", "n": 1})
+    write_netcdf4(ds, template)
+    out = tmp_path / "o.nc"
+    final = {"final_x": (("dof",), np.ones(2), {})}
+    records = {"time": np.arange(4.0) + 4, "x": np.arange(4.0) * 2}
+    assert _rewrite_segment(template, out, records, final, {"rig": "bb", "n": 2})
+    with xr.open_dataset(out, engine="h5netcdf") as got:
+        np.testing.assert_array_equal(got["x"].values, records["x"])
+        np.testing.assert_array_equal(got["final_x"].values, [1.0, 1.0])
+        assert got.attrs["rig"] == "bb" and got.attrs["n"] == 2
+    for attrs in ({"rig": "a"}, {"rig": "a", "n": 1.5}, {"rig": "a", "n": 1, "m": 0}):
+        assert not _rewrite_segment(template, out, records, final, attrs)
+        assert not out.exists()
+    assert not _rewrite_segment(template, out, {**records, "x": np.arange(5.0)}, final,
+                                {"rig": "a", "n": 1})
+    assert not out.exists()
