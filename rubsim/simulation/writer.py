@@ -17,6 +17,7 @@ finished segment readable: :meth:`SimulationResult.load` reads the folder as one
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 from pathlib import Path
@@ -32,6 +33,9 @@ TIME_CHUNK = 16_384
 #: Segment files in a partial folder.
 SEGMENT_GLOB = "[0-9][0-9][0-9][0-9][0-9][0-9].nc"
 
+
+#: Free disk needed to join the segments into the target, as a multiple of their size.
+JOIN_SPACE_FACTOR = 1.1
 
 #: File in a partial folder naming the process that writes it.
 WRITER_PID = "writer.pid"
@@ -190,6 +194,15 @@ class FileSink:
 
         from rubsim.atomic import atomic_path
 
+        # HDF5 that runs out of disk in the middle of the join can crash the process
+        # (segfault): refuse first, while the segments are intact (a disk filled by others
+        # during the join itself is not covered)
+        need = int(JOIN_SPACE_FACTOR * sum(s.stat().st_size for s in self.segments))
+        free = shutil.disk_usage(self.target.parent).free
+        if free < need:
+            raise OSError(errno.ENOSPC, f"No space left on device to join the records "
+                          f"({need / 1e6:.3g} MB needed, {free / 1e6:.3g} MB free)",
+                          os.fspath(self.target))
         with atomic_path(self.target) as tmp:
             join_segments(self.segments, tmp)
             with h5netcdf.File(tmp, "a") as f:

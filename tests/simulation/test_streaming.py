@@ -200,3 +200,34 @@ def test_a_segment_that_does_not_fit_its_template_is_written_whole(tmp_path):
     assert not _rewrite_segment(template, out, {**records, "x": np.arange(5.0)}, final,
                                 {"rig": "a", "n": 1})
     assert not out.exists()
+
+
+def test_join_refused_on_a_disk_too_full_keeps_the_segments(rig, tmp_path, monkeypatch):
+    """At the end of a streamed run the free disk is checked before HDF5 joins the segments
+    (running out of disk inside HDF5 crashed the process): OSError, segments kept."""
+    import errno
+    from collections import namedtuple
+
+    from rubsim.simulation import writer
+
+    monkeypatch.setattr(run_module, "_CHUNK_STEPS", 1000)
+    real = writer.shutil.disk_usage
+    calls = []
+
+    def full_at_the_end(path):
+        calls.append(path)
+        usage = real(path)
+        if len(calls) == 1:  # the check before the run sees room
+            return usage
+        return namedtuple("Usage", "total used free")(usage.total, usage.total, 1000)
+
+    monkeypatch.setattr(writer.shutil, "disk_usage", full_at_the_end)
+    target = tmp_path / "run.nc"
+    with pytest.raises(OSError) as err:
+        simulate(rig, RunOptions(duration=0.45, speed_rpm=700, dt=1e-4), out=target)
+    assert err.value.errno == errno.ENOSPC
+    assert "to join the records" in str(err.value) and "kept in" in str(err.value)
+    folder = partial_path(target)
+    assert not target.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part")]
+    assert SimulationResult.load(folder).time[-1] == pytest.approx(0.45)
