@@ -11,8 +11,6 @@ sine keeps its amplitude while the noise floor settles. Band RMS uses the power 
 
 from __future__ import annotations
 
-import hashlib
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,11 +66,6 @@ class Peak:
     amplitude: float
 
 
-#: Transforms kept by :func:`_windowed_rfft` (each the size of its record).
-_RECENT_SIZE = 32
-_RECENT: OrderedDict = OrderedDict()
-
-
 def _windowed_rfft(
     x: ArrayLike,
     window: WindowName,
@@ -81,30 +74,15 @@ def _windowed_rfft(
     overlap: float,
     detrend: DetrendKind,
 ) -> tuple[NDArray[np.complex128], NDArray[np.float64], int]:
-    """Rows of rfft of the detrended, windowed segments; returns (X, w, nfft), read-only.
-
-    The last few transforms are kept, keyed by a digest of the record's bytes and the
-    parameters: a report reads one channel in several bands and draws it, and records of
-    prime length (a 70,001-sample window) take a slow transform each time.
-    """
-    x = np.ascontiguousarray(x, dtype=float)
-    key = (hashlib.blake2b(x.tobytes(), digest_size=16).digest(), x.shape, window, nfft,
-           average, overlap, detrend)
-    if key in _RECENT:
-        _RECENT.move_to_end(key)
-        return _RECENT[key]
+    """Rows of rfft of the detrended, windowed segments; returns (X, w, nfft)."""
+    x = np.asarray(x, dtype=float)
     segs = detrend_rows(segments(x, average, overlap), detrend)
     length = segs.shape[1]
     nfft = length if nfft is None else int(nfft)
     if nfft < length:
         raise ValueError(f"nfft={nfft} is shorter than the segment ({length} samples)")
     w = make_window(window, length)
-    X = np.fft.rfft(segs * w, n=nfft, axis=-1)
-    X.flags.writeable = w.flags.writeable = False
-    _RECENT[key] = (X, w, nfft)
-    while len(_RECENT) > _RECENT_SIZE:
-        _RECENT.popitem(last=False)
-    return X, w, nfft
+    return np.fft.rfft(segs * w, n=nfft, axis=-1), w, nfft
 
 
 def _one_sided_factor(nfft: int) -> NDArray[np.float64]:
