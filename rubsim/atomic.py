@@ -116,14 +116,15 @@ def _part_prefix(target: Path) -> str:
     return f".{target.name[:_PART_NAME_CHARS]}."
 
 
-def _owner_alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` is running (this process counts; one of another user too)."""
     if pid == os.getpid():
         return True
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:
+    except OSError:  # exists, owned by someone else
         return True
     return True
 
@@ -152,7 +153,7 @@ def remove_stale_parts(target: str | Path) -> list[Path]:
         middle = name[len(prefix) : -len(".part")]
         owner = middle.split("-", 1)[0]
         if owner.isdigit():
-            stale = not _owner_alive(int(owner))
+            stale = not process_alive(int(owner))
         else:  # a part named by an older rubsim: no owner recorded
             try:
                 stale = time.time() - entry.stat(follow_symlinks=False).st_mtime > STALE_AGE_S

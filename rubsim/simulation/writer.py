@@ -47,15 +47,9 @@ def _live_writer(folder: Path) -> bool:
         pid = int((folder / WRITER_PID).read_text())
     except (OSError, ValueError):
         return False
-    if pid == os.getpid():
-        return False
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:  # exists, owned by someone else
-        return True
-    return True
+    from rubsim.atomic import process_alive
+
+    return pid != os.getpid() and process_alive(pid)
 
 
 def partial_path(target: str | Path) -> Path:
