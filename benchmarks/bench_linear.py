@@ -35,8 +35,8 @@ from rubsim.elements.bearings import ConstantBearing, ShortJournalBearing
 from rubsim.elements.disk import disk_inertia_from_geometry
 from rubsim.model.components import Disk, Material, ShaftElement
 from rubsim.model.rig import BearingSupport, Rig, Unbalance
+from rubsim.units import RPM
 
-RPM = 2 * np.pi / 60
 STEEL = Material("steel", E=211e9, G=81.2e9, rho=7810.0)
 
 

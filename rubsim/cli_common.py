@@ -25,8 +25,9 @@ from typer.core import TyperGroup
 
 from rubsim.config import limits as lim
 from rubsim.errors import InputError
+from rubsim.jsonable import to_jsonable
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
 
-RPM = 2.0 * math.pi / 60.0
 #: The click exceptions typer raises (recent typer versions vendor click as typer._click).
 _cx = sys.modules[typer.BadParameter.__module__]
 
@@ -247,7 +248,7 @@ def check_bearing_speeds(rig, speeds_rpm, option: str) -> None:
                 "give speeds > 0 rpm"
             )
         if isinstance(model, TabulatedBearing) and getattr(model, "_extrapolate", "error") == "error":
-            lo, hi = (v * 60.0 / (2.0 * math.pi) for v in model.speed_range)
+            lo, hi = (v / RPM for v in model.speed_range)
             if rpm.min() < lo * (1 - 1e-9) or rpm.max() > hi * (1 + 1e-9):
                 raise UsageError(
                     f"{option}: the table of {where} covers {lo:g}..{hi:g} rpm only"
@@ -266,7 +267,7 @@ def default_modal_speed(rig) -> float:
     lows = [0.0]
     for support in rig.bearings:
         if isinstance(support.model, TabulatedBearing):
-            lows.append(support.model.speed_range[0] * 60.0 / (2.0 * math.pi))
+            lows.append(support.model.speed_range[0] / RPM)
         elif isinstance(support.model, ShortJournalBearing):
             lows.append(OIL_FILM_DEFAULT_RPM)
     return max(lows)
@@ -274,21 +275,6 @@ def default_modal_speed(rig) -> float:
 
 #: ``modal`` without ``--speed`` on a rig with oil-film bearings, rpm.
 OIL_FILM_DEFAULT_RPM = 1000.0
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Turn numpy scalars and arrays into plain Python for ``json.dumps``."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def print_json(obj: Any) -> None:

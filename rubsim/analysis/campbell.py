@@ -28,11 +28,12 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import linear_sum_assignment
 
-from rubsim.analysis.modal import RPM, ModeSet, _frequency_props, _str_or_empty, solve_modes
+from rubsim.analysis.modal import ModeSet, _frequency_props, _str_or_empty, solve_modes
 from rubsim.assembly import assemble
 from rubsim.dofs import DofMap
 from rubsim.errors import InputError
 from rubsim.model.rig import Rig
+from rubsim.units import RPM
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -86,7 +87,7 @@ class CampbellResult:
     @property
     def speeds_rpm(self) -> np.ndarray:
         """Spin speeds, rpm."""
-        return self.speeds * RPM
+        return self.speeds / RPM
 
     @property
     def n_modes(self) -> int:
@@ -111,11 +112,6 @@ class CampbellResult:
     def mode_kind(self, mode: int) -> str:
         """The most frequent kind of a tracked mode over the speed range."""
         return Counter(self.kind[:, mode]).most_common(1)[0][0]
-
-    def mode_whirl(self, mode: int) -> str | None:
-        """The most frequent whirl label of a tracked mode (None if never labelled)."""
-        labels = [w for w in self.whirl[:, mode] if w is not None]
-        return Counter(labels).most_common(1)[0][0] if labels else None
 
     def critical_speeds(
         self, orders: Sequence[float] = (1,), kinds: Sequence[str] = ("lateral",)
@@ -152,7 +148,7 @@ class CampbellResult:
             return None
         speed = self.speeds[i] + t * (self.speeds[i + 1] - self.speeds[i])
         return {
-            "rpm": float(speed * RPM),
+            "rpm": float(speed / RPM),
             "frequency_hz": float(order * speed / (2 * np.pi)),
             "order": order,
             "mode": j,
@@ -247,7 +243,7 @@ def campbell(
         ms = solve_modes(system, n_c, sigma=sigma, v0=v0, rigid_tol=rigid_tol, tol=tol)
         if ms.eigenvalues.size < n_modes:
             raise InputError(
-                f"only {ms.eigenvalues.size} modes found at {speed * 30 / np.pi:.4g} rpm; "
+                f"only {ms.eigenvalues.size} modes found at {speed / RPM:.4g} rpm; "
                 f"ask for fewer than {n_modes} modes"
             )
         if previous is None:

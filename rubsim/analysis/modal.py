@@ -42,11 +42,11 @@ import xarray as xr
 from rubsim.assembly import SystemMatrices, assemble
 from rubsim.dofs import HOUSING_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
+from rubsim.units import RPM
 
 #: DOF groups whose kinetic-energy fraction decides the kind of a mode, in column order of
 #: ``energy_fractions``.
 GROUPS: tuple[str, ...] = ("lateral", "torsional", "foundation", "housing")
-RPM = 60.0 / (2.0 * np.pi)  # rad/s -> rpm
 _DEGENERATE = 1e-7  # relative eigenvalue distance below which two modes share one eigenspace
 
 
@@ -466,7 +466,7 @@ class ModalResult:
                 phi = self.mode_shapes[j]
                 mode["shape"] = [phi.real.tolist(), phi.imag.tolist()]
             modes.append(mode)
-        return {"speed_rpm": float(self.speed * RPM), "modes": modes, "dofs": self.dofs.names()}
+        return {"speed_rpm": float(self.speed / RPM), "modes": modes, "dofs": self.dofs.names()}
 
     def to_dataset(self) -> xr.Dataset:
         """The modes as an :class:`xarray.Dataset` (dims ``mode``, ``dof``, ``group``)."""
@@ -485,7 +485,7 @@ class ModalResult:
         coords = {"mode": mode, "dof": self.dofs.names(), "group": list(GROUPS)}
         attrs = {
             "speed_rad_s": self.speed,
-            "speed_rpm": self.speed * RPM,
+            "speed_rpm": self.speed / RPM,
             "units": "frequency Hz; mode shapes normalised (largest entry 1)",
         }
         return xr.Dataset(data, coords=coords, attrs=attrs)

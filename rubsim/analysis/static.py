@@ -27,6 +27,7 @@ import scipy.sparse.linalg as spla
 from rubsim.assembly import assemble, gravity_vector
 from rubsim.elements.rotor import assemble_rotor
 from rubsim.model.rig import STATIC_STATES, Rig
+from rubsim.units import RPM
 
 
 def rotor_weight_vector(rig: Rig) -> np.ndarray:
@@ -409,7 +410,7 @@ class SealInterference:
         """Plain data in the CLI's units: rpm, µm, deg, N."""
         um = lambda v: [float(c) * 1e6 for c in v]
         return {
-            "speed_rpm": self.speed * 30.0 / np.pi,
+            "speed_rpm": self.speed / RPM,
             "static_state": self.static_state,
             "reference": self.reference,
             "rotor_um": um(self.rotor),

@@ -39,11 +39,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
-from rubsim.analysis.modal import RPM
 from rubsim.analysis.static import StaticResult
 from rubsim.assembly import assemble
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
+from rubsim.units import RPM
 
 _TRANSLATIONS = ("x", "y", "z")
 
@@ -111,7 +111,7 @@ class UnbalanceResponse:
     @property
     def speeds_rpm(self) -> np.ndarray:
         """Spin speeds, rpm."""
-        return self.speeds * RPM
+        return self.speeds / RPM
 
     def complex_amplitude(self, node: int | str, direction: str = "x") -> np.ndarray:
         """``X`` of a rotor DOF against speed, m (rad for rx, ry, rz).

@@ -69,7 +69,8 @@ from rubsim.model.rig import Rig
 __all__ = ["ResponseCalibration", "RunPlan", "calibrate_response", "evaluate_targets",
            "read_rig_table"]
 
-RPM = 2.0 * math.pi / 60.0
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
+
 #: Residual (in ln units, e^5 ~ 150x off) given to a target whose run diverged.
 DIVERGED_PENALTY = 5.0
 #: Fitted values below this fraction of the measured one count as this fraction in the

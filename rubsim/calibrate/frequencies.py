@@ -81,7 +81,8 @@ __all__ = [
 
 TargetKind = Literal["torsional", "lateral", "housing"]
 KINDS: tuple[str, ...] = ("torsional", "lateral", "housing")
-RPM = 2.0 * math.pi / 60.0  # rpm -> rad/s
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
+
 _RIGID_HZ = 1e-3  # torsional modes below this frequency are rigid-body rotations
 _LATERAL_DOF = ("x", "y", "rx", "ry")
 

@@ -5,7 +5,6 @@
 
 from __future__ import annotations
 
-import math
 import tomllib
 import warnings
 from importlib import resources
@@ -27,8 +26,8 @@ from rubsim.model.components import (
     ShaftElement,
 )
 from rubsim.model.rig import BearingSupport, Contact, Damping, Rig, Unbalance
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
 
-RPM = 2.0 * math.pi / 60.0
 #: Largest rig file read, bytes: a rig file is a page of text; a multi-megabyte one is a
 #: mistake (or an attack) and TOML parsing of it would be slow.
 MAX_RIG_FILE_BYTES = 4 * 1024 * 1024

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 
+from rubsim.units import RPM
+
 # unit -> (dimension, factor to SI)
 _UNITS: dict[str, tuple[str, float]] = {
     "m": ("length", 1.0),
@@ -44,7 +46,7 @@ _UNITS: dict[str, tuple[str, float]] = {
     "mPa*s": ("viscosity", 1e-3),
     "mPa s": ("viscosity", 1e-3),
     "cP": ("viscosity", 1e-3),
-    "rpm": ("speed", 2.0 * math.pi / 60.0),
+    "rpm": ("speed", RPM),
     "rad/s": ("speed", 1.0),
     "Hz": ("frequency", 1.0),
     "rad": ("angle", 1.0),

@@ -16,6 +16,7 @@ from rubsim.analysis.campbell import CampbellResult
 from rubsim.analysis.modal import ModalResult
 from rubsim.analysis.unbalance import UnbalanceResponse
 from rubsim.model.rig import Rig
+from rubsim.units import RPM
 
 KIND_COLOURS = {
     "lateral": "tab:blue",
@@ -212,7 +213,7 @@ def plot_mode_shape(modal_result: ModalResult, mode_index: int, rig: Rig) -> Fig
         xlabel="Axial position z (m)",
         ylabel="Normalised deflection (-)",
         title=f"Mode {mode_index + 1}: {f:.2f} Hz, {kind} {label} "
-        f"({modal_result.speed * 30 / np.pi:.0f} rpm); grey bars: disks",
+        f"({modal_result.speed / RPM:.0f} rpm); grey bars: disks",
     )
     ax.axhline(0, color="k", lw=0.5)
     ax.legend(fontsize=8)

@@ -64,33 +64,3 @@ def plot_tracked_bode(result: SimulationResult, station: str,
     ph_ax.set_ylim(0, 360)
     ph_ax.grid(alpha=0.3)
     return fig
-
-
-def plot_tracked_polar(result: SimulationResult, station: str, axis: str = "y",
-                       revs_per_block: int = 4) -> Figure:
-    """Polar plot of the tracked 1X vector (µm pk-pk, phase lag) through the transient.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        A run whose speed varies.
-    station : str
-        Station label.
-    axis : {"x", "y"}
-        Probe direction.
-    revs_per_block : int
-        Revolutions per tracking block.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    tr = tracked_1x(result, station, axis, revs_per_block)
-    v = tr.vectors[:, 0]
-    fig = Figure(figsize=(5.5, 5.5), layout="constrained")
-    ax = fig.add_subplot(projection="polar")
-    ax.plot(-np.angle(v), 2e6 * np.abs(v), color=RUN_COLOUR)
-    for k in np.linspace(0, v.size - 1, 6).astype(int):
-        ax.annotate(f"{tr.speed_rpm[k]:.0f}", (-np.angle(v[k]), 2e6 * abs(v[k])), fontsize=7)
-    ax.set_title(f"1X at {station} {axis}, µm pk-pk (labels: rpm)")
-    return fig

@@ -16,8 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from rubsim.signal.spectrum import Spectrum, amplitude_spectrum
 from rubsim.signal.windows import WindowName
-
-RAD_S_TO_RPM = 60.0 / (2.0 * np.pi)
+from rubsim.units import RPM, URAD
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +63,7 @@ def instantaneous_speed(
     """
     theta = np.asarray(theta_z_drive, dtype=float)
     omega = nominal_speed + np.gradient(theta, 1.0 / fs, edge_order=2)
-    rpm = omega * RAD_S_TO_RPM
+    rpm = omega / RPM
     ripple = rpm - rpm.mean()
     return InstantaneousSpeed(
         speed_rpm=rpm,
@@ -102,4 +101,4 @@ def torsional_spectrum(
         Peak torsional amplitude per bin, µrad.
     """
     spec = amplitude_spectrum(theta_z, fs, window, nfft=nfft, average=average)
-    return dataclasses.replace(spec, amplitude=spec.amplitude * 1e6, unit="µrad")
+    return dataclasses.replace(spec, amplitude=spec.amplitude / URAD, unit="µrad")

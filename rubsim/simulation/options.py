@@ -8,8 +8,7 @@ from typing import Literal
 
 from rubsim.config import limits as lim
 from rubsim.errors import InputError
-
-RPM = 2.0 * math.pi / 60.0
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
 
 #: Statistics skip this much of the start of a run unless told otherwise, s (or a fifth of a
 #: shorter run).

@@ -25,8 +25,8 @@ import numpy as np
 from rubsim.atomic import write_text_atomic
 from rubsim.study import findings as fnd
 from rubsim.study import reference as ref
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
 
-RPM = 2.0 * math.pi / 60.0
 #: Modes computed to find the first three torsional ones among the lateral and housing modes.
 TORSION_SEARCH_MODES = 60
 #: The report's Campbell diagram tracks every mode up to this many times the top study speed.
@@ -421,6 +421,6 @@ def run_paper_study(out_dir: str | Path, options: StudyOptions | None = None,
 
 
 def _jsonable(obj):
-    from rubsim.cli_common import to_jsonable
+    from rubsim.jsonable import to_jsonable
 
     return to_jsonable(obj)
