@@ -157,6 +157,13 @@ class CampbellResult:
             "direction": self.direction[near, j],
         }
 
+    @property
+    def plot(self):
+        """Figure shortcuts: ``result.plot()`` draws the Campbell diagram (rubsim.plots)."""
+        from rubsim.plots.accessors import CampbellPlots
+
+        return CampbellPlots(self)
+
     def to_dict(self) -> dict:
         """JSON-ready data: speeds in rpm, frequencies in Hz, labels, 1X critical speeds."""
         lists = lambda a: [[None if v is None else v for v in row] for row in a.T]

@@ -446,6 +446,13 @@ class ModalResult:
         """Indices of the modes of one kind (e.g. ``"lateral"``)."""
         return np.flatnonzero(np.asarray(self.kind) == kind)
 
+    @property
+    def plot(self):
+        """Figure shortcut: ``result.plot(mode_index, rig)`` draws a mode shape (rubsim.plots)."""
+        from rubsim.plots.accessors import ModalPlots
+
+        return ModalPlots(self)
+
     def to_dict(self, shapes: bool = False) -> dict:
         """JSON-ready summary: speed in rpm, frequencies in Hz; shapes as [re, im] if asked."""
         props = _frequency_props(self.eigenvalues)

@@ -224,6 +224,13 @@ class UnbalanceResponse:
         units = [_unit(n) for n in names]
         return names, units, 1e6 * np.abs(self.response)
 
+    @property
+    def plot(self):
+        """Figure shortcuts: ``response.plot(node)`` (Bode), ``response.plot.polar(node)``."""
+        from rubsim.plots.accessors import ResponsePlots
+
+        return ResponsePlots(self)
+
     def to_dict(self) -> dict:
         """JSON-ready data: speeds in rpm, amplitudes in µm (µrad) 0-pk, phase lag in deg."""
         names, units, amp = self._scaled()

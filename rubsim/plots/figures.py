@@ -55,6 +55,28 @@ def new_figure(figsize: tuple[float, float] = REPORT_FIGSIZE) -> tuple[Figure, A
     return fig, ax
 
 
+def figure_axes(
+    ax: Axes | None, figsize: tuple[float, float] = REPORT_FIGSIZE
+) -> tuple[Figure, Axes]:
+    """The axes to draw on: ``ax`` and its figure, or a new report figure when ``ax`` is None.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+        Axes given by the caller (drawn on as they are), or None.
+    figsize : tuple of float
+        Width and height of a new figure, inches.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    ax : matplotlib.axes.Axes
+    """
+    if ax is not None:
+        return ax.figure, ax
+    return new_figure(figsize)
+
+
 #: Smallest gap between two mark labels, fraction of the axes width; closer labels are
 #: dropped (the line stays), integer orders keeping theirs first.
 LABEL_GAP = 0.035

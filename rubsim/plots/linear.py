@@ -139,7 +139,9 @@ def plot_bode(
     return fig
 
 
-def plot_polar(response: UnbalanceResponse, node: int | str) -> Figure:
+def plot_polar(
+    response: UnbalanceResponse, node: int | str, ax: Axes | None = None
+) -> Figure:
     """Polar (Nyquist) plot of the 1X vector: phase lag as angle, µm pk-pk as radius.
 
     The lag is drawn clockwise from the top, as on a probe polar plot; every tenth speed is
@@ -148,14 +150,20 @@ def plot_polar(response: UnbalanceResponse, node: int | str) -> Figure:
     Parameters
     ----------
     response : UnbalanceResponse
+        The unbalance response.
     node : int or str
+        0-based rotor node or station label.
+    ax : matplotlib.projections.polar.PolarAxes, optional
+        Polar axes to draw on (default: a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig = Figure(figsize=(6, 6), layout="constrained")
-    ax = fig.add_subplot(projection="polar")
+    if ax is None:
+        fig = Figure(figsize=(6, 6), layout="constrained")
+        ax = fig.add_subplot(projection="polar")
+    fig = ax.figure
     ax.set_theta_zero_location("N")
     ax.set_theta_direction(-1)
     rpm = response.speeds_rpm
@@ -171,7 +179,9 @@ def plot_polar(response: UnbalanceResponse, node: int | str) -> Figure:
     return fig
 
 
-def plot_mode_shape(modal_result: ModalResult, mode_index: int, rig: Rig) -> Figure:
+def plot_mode_shape(
+    modal_result: ModalResult, mode_index: int, rig: Rig, ax: Axes | None = None
+) -> Figure:
     """Deflected shape of a mode along the shaft, with nodes, disks and bearings marked.
 
     Lateral modes: the real parts of the x and y deflections and their envelopes ``|phi|``,
@@ -183,12 +193,14 @@ def plot_mode_shape(modal_result: ModalResult, mode_index: int, rig: Rig) -> Fig
     mode_index : int
     rig : Rig
         The rig the modes belong to (node positions, disks, bearings).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig, ax = _axes(None)
+    fig, ax = _axes(ax)
     dofs, z = modal_result.dofs, np.asarray(rig.node_z)
     phi, kind = modal_result.mode_shapes[mode_index], modal_result.kind[mode_index]
     parts = ("rz",) if kind in ("torsional", "rigid") else ("x", "y")

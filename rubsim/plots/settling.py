@@ -8,13 +8,16 @@ with the statistics window, so the verdict in the report can be checked by eye.
 
 from __future__ import annotations
 
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from rubsim.plots.figures import RUN_COLOUR, new_figure
+from rubsim.plots.figures import RUN_COLOUR, figure_axes
 from rubsim.simulation.results import SimulationResult
 
 
-def plot_peak_force(result: SimulationResult, settle: float | None = None) -> Figure:
+def plot_peak_force(
+    result: SimulationResult, settle: float | None = None, ax: Axes | None = None
+) -> Figure:
     """Per-revolution peak normal force against time, with the steady band and settling time.
 
     Parameters
@@ -23,6 +26,8 @@ def plot_peak_force(result: SimulationResult, settle: float | None = None) -> Fi
         A rub run.
     settle : float, optional
         Start of the statistics window, s (shaded), if given.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -32,7 +37,7 @@ def plot_peak_force(result: SimulationResult, settle: float | None = None) -> Fi
 
     t, peaks = fnd.per_revolution_peaks(result)
     s = fnd.settling(result)
-    fig, ax = new_figure()
+    fig, ax = figure_axes(ax)
     if settle is not None:
         ax.axvspan(float(result.time[0]) + settle, float(result.time[-1]), color="0.93",
                    label="statistics window")

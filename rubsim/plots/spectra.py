@@ -1,10 +1,10 @@
 """Spectral figures of a rub run: probe, full, housing and torsional spectra, and waterfalls.
 
-Amplitudes are peak values (:func:`rubsim.signal.spectrum.amplitude_spectrum`) in µm or µrad.
-Each spectrum analyses the settled record trimmed to whole revolutions, so at constant speed
-the shaft orders fall on bins and show their true amplitude under a Hann window. Orders
-(½X, 1X, 2X, ...) are dotted, given natural frequencies dashed. Every function returns a
-:class:`matplotlib.figure.Figure` (no pyplot).
+Amplitudes are peak values in µm, µrad, rpm or N. The spectra are those of
+:mod:`rubsim.results.derived` (settled record, whole blocks of revolutions, Hann window), the
+very numbers the symptom table reads its lines from. Orders (½X, 1X, 2X, ...) are dotted,
+given natural frequencies dashed. Every function draws on ``ax`` when one is given (a new
+report figure otherwise) and returns the :class:`matplotlib.figure.Figure` (no pyplot).
 """
 
 from __future__ import annotations
@@ -14,24 +14,23 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-from scipy.signal import detrend
 
-from rubsim.plots import records as rec
 from rubsim.plots.figures import (
     BASELINE_COLOUR,
     ORDER_COLOUR,
     RUN_COLOUR,
+    figure_axes,
     mark_natural_frequencies,
     mark_orders,
-    new_figure,
     order_label,
     positive_floor,
 )
-from rubsim.signal.full_spectrum import full_spectrum
-from rubsim.signal.spectrum import Spectrum, amplitude_spectrum
-from rubsim.signal.torsional import torsional_spectrum
-from rubsim.signal.waterfall import Waterfall, waterfall_speed, waterfall_time
+from rubsim.results import derived
+from rubsim.results import records as rec
+from rubsim.signal.spectrum import Spectrum
+from rubsim.signal.waterfall import Waterfall
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import SECONDS_PER_MINUTE
 
 #: Orders marked on every spectrum.
 MARKED_ORDERS = (1.0 / 3.0, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
@@ -45,27 +44,11 @@ SHAFT_FMAX_ORDERS = 10.0
 HOUSING_FMAX_ORDERS = 25.0
 #: Margin above the highest natural frequency marked when it sets the upper frequency.
 NATURAL_MARGIN = 1.15
-#: Rows of a waterfall over time (fewer when the record is short).
-WATERFALL_ROWS = 12
-#: Shortest waterfall segment, revolutions (resolution of a quarter order).
-WATERFALL_MIN_REVS = 4
 #: Height of the largest line of a cascade, in row spacings.
 CASCADE_HEIGHT_ROWS = 2.5
 #: Dynamic range of a cascade, dB below its tallest line: rub's 2X and 3X sit at -20 to
 #: -40 dB of 1X and would vanish on a linear cascade.
 CASCADE_RANGE_DB = 60.0
-
-
-def _whole_revs(result: SimulationResult, settle: float | None) -> np.ndarray:
-    """Mask of the settled samples covering a whole number of revolutions."""
-    theta = rec.shaft_angle_rad(result, settle)
-    revs = np.floor((theta[-1] - theta[0]) / rec.TWO_PI)
-    return theta - theta[0] < revs * rec.TWO_PI if revs >= 1 else np.ones(theta.size, bool)
-
-
-def _spectrum(values: np.ndarray, result: SimulationResult, settle: float | None) -> Spectrum:
-    keep = _whole_revs(result, settle)
-    return amplitude_spectrum(values[keep], result.sample_rate, "hann")
 
 
 def _fmax(speed_hz: float, orders: float, natural: Sequence[float] | None, fs: float) -> float:
@@ -106,6 +89,7 @@ def plot_spectrum(
     fmax: float | None = None,
     natural_frequencies: Sequence[float] | None = None,
     log: bool = True,
+    ax: Axes | None = None,
 ) -> Figure:
     """Amplitude spectrum of one shaft probe, with rub and (optionally) without.
 
@@ -127,6 +111,8 @@ def plot_spectrum(
         Natural frequencies to mark, Hz.
     log : bool
         Logarithmic amplitude axis (shows small 2X, 3X and noise next to 1X).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -141,9 +127,8 @@ def plot_spectrum(
         (result, RUN_COLOUR, "run"),
     ):
         if run is not None:
-            values = rec.lateral_um(run, station, axis, settle)
-            lines.append((_spectrum(values, run, settle), colour, label))
-    fig, ax = new_figure()
+            lines.append((derived.lateral_spectrum(run, station, axis, settle), colour, label))
+    fig, ax = figure_axes(ax)
     _draw_spectra(ax, lines, fmax, log)
     _finish(ax, speed, natural_frequencies, f"amplitude {station} {axis}, µm (peak)")
     return fig
@@ -157,6 +142,7 @@ def plot_housing_spectrum(
     fmax: float | None = None,
     natural_frequencies: Sequence[float] | None = None,
     log: bool = True,
+    ax: Axes | None = None,
 ) -> Figure:
     """Amplitude spectrum of one housing (seal-ring holder) DOF.
 
@@ -176,6 +162,8 @@ def plot_housing_spectrum(
         Housing natural frequencies to mark, Hz (the paper's 25.41 ... 74.22 Hz).
     log : bool
         Logarithmic amplitude axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -189,9 +177,10 @@ def plot_housing_spectrum(
         (result, RUN_COLOUR, "run"),
     ):
         if run is not None and rec.has_housing(run):
-            values, unit = rec.housing_record(run, axis, settle)
-            lines.append((_spectrum(values, run, settle), colour, label))
-    fig, ax = new_figure()
+            spec = derived.housing_spectrum(run, axis, settle)
+            lines.append((spec, colour, label))
+            unit = spec.unit
+    fig, ax = figure_axes(ax)
     _draw_spectra(ax, lines, fmax, log)
     _finish(ax, speed, natural_frequencies, f"housing {axis} amplitude, {unit} (peak)")
     return fig
@@ -205,6 +194,7 @@ def plot_torsion_spectrum(
     fmax: float | None = None,
     natural_frequencies: Sequence[float] | None = None,
     log: bool = True,
+    ax: Axes | None = None,
 ) -> Figure:
     """Torsional vibration spectrum of one station, µrad (peak).
 
@@ -224,6 +214,8 @@ def plot_torsion_spectrum(
         Torsional natural frequencies to mark, Hz (the paper's 132.48, 545.64, 1180.63 Hz).
     log : bool
         Logarithmic amplitude axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -237,13 +229,9 @@ def plot_torsion_spectrum(
         (result, RUN_COLOUR, "run"),
     ):
         if run is not None:
-            theta_z = rec.settled(run, settle)["torsion"].sel(station=station).values
-            keep = _whole_revs(run, settle)
             # A free rigid-body torsional mode may drift: a ramp is not vibration.
-            theta_z = detrend(theta_z[keep], type="linear")
-            spec = torsional_spectrum(theta_z, run.sample_rate, window="hann")
-            lines.append((spec, colour, label))
-    fig, ax = new_figure()
+            lines.append((derived.torsion_spectrum(run, station, settle), colour, label))
+    fig, ax = figure_axes(ax)
     _draw_spectra(ax, lines, fmax, log)
     _finish(ax, speed, natural_frequencies, f"torsion {station}, µrad (peak)")
     return fig
@@ -255,6 +243,7 @@ def plot_full_spectrum(
     baseline: SimulationResult | None = None,
     settle: float | None = None,
     fmax: float | None = None,
+    ax: Axes | None = None,
 ) -> Figure:
     """Full (forward/reverse) spectrum of the orbit at one station, µm.
 
@@ -270,6 +259,8 @@ def plot_full_spectrum(
         Seconds skipped at the start, s.
     fmax : float, optional
         Frequency range shown, ±Hz (default ±10X).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -279,16 +270,14 @@ def plot_full_spectrum(
     """
     speed = rec.mean_speed_hz(result, settle)
     fmax = fmax or _fmax(speed, SHAFT_FMAX_ORDERS, None, result.sample_rate)
-    fig, ax = new_figure()
+    fig, ax = figure_axes(ax)
     for run, styles in (
         (baseline, (("0.6", "baseline forward"), ("0.75", "baseline reverse"))),
         (result, ((RUN_COLOUR, "forward"), (BASELINE_COLOUR, "reverse"))),
     ):
         if run is None:
             continue
-        keep = _whole_revs(run, settle)
-        x, y = (rec.lateral_um(run, station, a, settle)[keep] for a in ("x", "y"))
-        spec = full_spectrum(x, y, run.sample_rate, "hann", unit="µm")
+        spec = derived.orbit_full_spectrum(run, station, settle)
         f, a = spec.frequency_hz, spec.amplitude
         for side, (colour, label) in zip((f >= 0, f <= 0), styles, strict=True):
             inside = side & (np.abs(f) <= fmax)
@@ -302,21 +291,6 @@ def plot_full_spectrum(
     ax.set_ylabel(f"full spectrum {station}, µm (radius)")
     ax.legend(fontsize=8, loc="best")
     return fig
-
-
-def _waterfall(
-    result: SimulationResult, values: np.ndarray, settle: float | None, fmax: float
-) -> Waterfall:
-    """Cascade over speed for a run-up/coast-down, else over time."""
-    fs = result.sample_rate
-    if rec.speed_varies(result, settle):
-        return waterfall_speed(
-            values, fs, rec.speed_rpm(result, settle), bins=WATERFALL_ROWS, fmax=fmax, unit="µm"
-        )
-    duration = values.size / fs
-    shortest = WATERFALL_MIN_REVS / rec.mean_speed_hz(result, settle)
-    segment = min(max(2.0 * duration / (WATERFALL_ROWS + 1), shortest), duration)
-    return waterfall_time(values, fs, segment, overlap=0.5, fmax=fmax, unit="µm")
 
 
 def _draw_cascade(ax: Axes, wf: Waterfall, row_offset: float) -> None:
@@ -338,9 +312,9 @@ def _mark_speed_orders(ax: Axes, wf: Waterfall) -> None:
     """Order lines f = k × rpm / 60 across a cascade over speed, labelled at the top row."""
     rpm = wf.row_values[np.isfinite(wf.row_values)]
     for order in MARKED_ORDERS:
-        ax.plot(order * rpm / 60.0, rpm, ls=":", lw=0.8, color=ORDER_COLOUR, zorder=10**4)
+        ax.plot(order * rpm / SECONDS_PER_MINUTE, rpm, ls=":", lw=0.8, color=ORDER_COLOUR, zorder=10**4)
         ax.text(
-            order * rpm[-1] / 60.0,
+            order * rpm[-1] / SECONDS_PER_MINUTE,
             rpm[-1],
             order_label(order),
             fontsize=7,
@@ -357,6 +331,7 @@ def plot_waterfall(
     axis: str,
     settle: float | None = None,
     fmax: float | None = None,
+    ax: Axes | None = None,
 ) -> Figure:
     """Cascade of amplitude spectra of one shaft probe: over speed if it varies, else time.
 
@@ -372,6 +347,8 @@ def plot_waterfall(
         Seconds skipped at the start, s (0 shows the start-up transient too).
     fmax : float, optional
         Highest frequency shown, Hz (default 10X of the mean speed).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -381,9 +358,9 @@ def plot_waterfall(
     """
     speed = rec.mean_speed_hz(result, settle)
     fmax = fmax or _fmax(speed, SHAFT_FMAX_ORDERS, None, result.sample_rate)
-    wf = _waterfall(result, rec.lateral_um(result, station, axis, settle), settle, fmax)
+    wf = derived.waterfall(result, station, axis, settle, fmax)
     offset = float(rec.time_s(result, settle)[0]) if wf.row_label == "time" else 0.0
-    fig, ax = new_figure((7.0, 5.2))
+    fig, ax = figure_axes(ax, (7.0, 5.2))
     _draw_cascade(ax, wf, offset)
     ax.set_xlim(0.0, fmax)
     if wf.row_label == "time":
@@ -407,6 +384,7 @@ def plot_contact_force_spectrum(
     settle: float | None = None,
     fmax: float | None = None,
     log: bool = True,
+    ax: Axes | None = None,
 ) -> Figure:
     """Amplitude spectrum of the normal contact force (the seed paper's Figs. 9 and 15).
 
@@ -420,6 +398,8 @@ def plot_contact_force_spectrum(
         Highest frequency shown, Hz (default 25X).
     log : bool
         Logarithmic amplitude axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -428,10 +408,9 @@ def plot_contact_force_spectrum(
     """
     speed = rec.mean_speed_hz(result, settle)
     fmax = fmax or _fmax(speed, HOUSING_FMAX_ORDERS, None, result.sample_rate)
-    force = rec.settled(result, settle)["normal_force"].values
-    fig, ax = new_figure()
-    _draw_spectra(ax, [(_spectrum(force, result, settle), RUN_COLOUR, "normal force")], fmax,
-                  log)
+    fig, ax = figure_axes(ax)
+    spec = derived.force_spectrum(result, settle)
+    _draw_spectra(ax, [(spec, RUN_COLOUR, "normal force")], fmax, log)
     _finish(ax, speed, None, "normal contact force, N (peak)")
     return fig
 
@@ -443,6 +422,7 @@ def plot_speed_spectrum(
     fmax: float | None = None,
     natural_frequencies: Sequence[float] | None = None,
     log: bool = True,
+    ax: Axes | None = None,
 ) -> Figure:
     """Spectrum of the drive-end instantaneous speed, as an encoder there would see it.
 
@@ -464,6 +444,8 @@ def plot_speed_spectrum(
         Torsional natural frequencies to mark, Hz.
     log : bool
         Logarithmic amplitude axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -478,9 +460,8 @@ def plot_speed_spectrum(
         (result, RUN_COLOUR, "run"),
     ):
         if run is not None:
-            ripple = rec.speed_ripple_rpm(run, settle)
-            lines.append((_spectrum(ripple, run, settle), colour, label))
-    fig, ax = new_figure()
+            lines.append((derived.speed_spectrum(run, settle), colour, label))
+    fig, ax = figure_axes(ax)
     _draw_spectra(ax, lines, fmax, log)
     _finish(ax, speed, natural_frequencies, "drive-end speed fluctuation, rpm (peak)")
     return fig

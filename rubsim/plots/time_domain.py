@@ -1,8 +1,9 @@
 """Time-domain figures of a rub run: orbits, waveforms, contact-force close-ups, speed.
 
 Every function takes a :class:`~rubsim.simulation.results.SimulationResult` (and, where it
-makes sense, a no-rub ``baseline`` drawn underneath) and returns a
-:class:`matplotlib.figure.Figure`; nothing calls pyplot, so it runs headless. Axes follow
+makes sense, a no-rub ``baseline`` drawn underneath), draws on ``ax`` when one is given (a new
+report figure otherwise) and returns the :class:`matplotlib.figure.Figure`; nothing calls
+pyplot, so it runs headless. The records and orbits come from :mod:`rubsim.results`. Axes follow
 docs/conventions.md (x horizontal, y vertical up); units are µm, µrad, N, rpm.
 
 The spectral figures live in :mod:`rubsim.plots.spectra` and are re-exported here.
@@ -16,8 +17,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from rubsim.plots import records as rec
-from rubsim.plots.figures import BASELINE_COLOUR, RUN_COLOUR, new_figure, order_label
+from rubsim.plots.figures import BASELINE_COLOUR, RUN_COLOUR, figure_axes, order_label
 from rubsim.plots.spectra import (
     plot_full_spectrum,
     plot_housing_spectrum,
@@ -25,8 +25,12 @@ from rubsim.plots.spectra import (
     plot_torsion_spectrum,
     plot_waterfall,
 )
+from rubsim.results import derived
+from rubsim.results import records as rec
+from rubsim.results.derived import ORBIT_REVOLUTIONS
 from rubsim.signal.keyphasor import keyphasor_indices
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import RPM, UM, URAD
 
 __all__ = [
     "plot_contact_force",
@@ -40,9 +44,6 @@ __all__ = [
     "plot_waveform",
 ]
 
-#: Revolutions drawn on an orbit: enough to show rub's revolution-to-revolution scatter,
-#: few enough that the mean orbit stays readable.
-ORBIT_REVOLUTIONS = 10
 #: Revolutions shown by default on a waveform and on a contact-force close-up.
 WAVEFORM_REVOLUTIONS = 5
 CLOSE_UP_REVOLUTIONS = 3
@@ -64,34 +65,7 @@ _DEFAULT_UNITS = {
     "friction_energy": "J",
 }
 # SI unit -> (factor, display unit) for the report.
-_DISPLAY = {"m": (1e6, "µm"), "rad": (1e6, "µrad"), "rad/s": (rec.RAD_S_TO_RPM, "rpm")}
-
-
-def _last_revolutions(theta: np.ndarray, revolutions: float) -> np.ndarray:
-    """Mask of the samples in the last ``revolutions`` turns of the shaft."""
-    return theta >= theta[-1] - revolutions * rec.TWO_PI
-
-
-def _orbit_xy(
-    result: SimulationResult,
-    station: str,
-    settle: float | None,
-    orders: Sequence[float] | None,
-    relative: bool = False,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(x, y, θ) of the last orbit revolutions, µm (order-filtered when ``orders`` given).
-
-    ``relative`` takes the rotor relative to the seal (``relative_displacement``).
-    """
-    theta = rec.shaft_angle_rad(result, settle)
-    if relative:
-        x, y = (rec.relative_um(result, a, settle) for a in ("x", "y"))
-    else:
-        x, y = (rec.lateral_um(result, station, a, settle) for a in ("x", "y"))
-    if orders is not None:
-        x, y = (rec.synthesise_orders(s, theta, orders) for s in (x, y))
-    keep = _last_revolutions(theta, ORBIT_REVOLUTIONS)
-    return x[keep], y[keep], theta[keep]
+_DISPLAY = {"m": (1.0 / UM, "µm"), "rad": (1.0 / URAD, "µrad"), "rad/s": (1.0 / RPM, "rpm")}
 
 
 def _draw_orbit(ax: Axes, x: np.ndarray, y: np.ndarray, theta: np.ndarray, **style) -> None:
@@ -156,6 +130,7 @@ def plot_orbit(
     orders: Sequence[float] = (1.0,),
     clearance: float | None = None,
     relative: bool = False,
+    ax: Axes | None = None,
 ) -> Figure:
     """Orbit of one station, with rub and (optionally) without, on equal axes in µm.
 
@@ -168,7 +143,7 @@ def plot_orbit(
     baseline : SimulationResult, optional
         The no-rub run (drawn blue underneath).
     settle : float, optional
-        Seconds skipped at the start, s (default as :func:`rubsim.plots.records.resolve_settle`).
+        Seconds skipped at the start, s (default as :func:`rubsim.results.records.resolve_settle`).
     filtered : bool
         Draw the ``orders``-filtered orbit (fitted on the shaft angle) instead of the raw one.
     orders : sequence of float
@@ -176,10 +151,12 @@ def plot_orbit(
     clearance : float, optional
         Radial clearance, m, drawn at the contact station about the seal centre (stored with
         the run, else the origin); default from the run
-        (:func:`rubsim.plots.records.contact_geometry`).
+        (:func:`rubsim.results.records.contact_geometry`).
     relative : bool
         At the contact station, draw the rotor relative to the seal (rotor minus housing,
         the coordinates the contact law uses) instead of the absolute rotor motion.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -187,14 +164,14 @@ def plot_orbit(
     """
     contact = station == result.dataset.attrs.get("contact_station")
     relative = relative and contact and "relative_displacement" in result.dataset
-    fig, ax = new_figure((5.6, 5.2))
+    fig, ax = figure_axes(ax, (5.6, 5.2))
     keep, points = (orders if filtered else None), []
     for run, colour, label in (
         (baseline, BASELINE_COLOUR, "baseline (no rub)"),
         (result, RUN_COLOUR, "run"),
     ):
         if run is not None:
-            x, y, theta = _orbit_xy(run, station, settle, keep, relative)
+            x, y, theta = derived.orbit(run, station, settle, keep, relative)
             _draw_orbit(ax, x, y, theta, color=colour, label=label)
             points.append(np.column_stack((x, y)))
     points = np.vstack(points)
@@ -202,10 +179,10 @@ def plot_orbit(
     clearance = geometry.get("clearance") if clearance is None else clearance
     near = np.empty((0, 2))
     if clearance is not None and contact:
-        c_um = clearance * rec.M_TO_UM
+        c_um = clearance / UM
         centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
         at = np.asarray(geometry.get("origin" if relative else "centre", (0.0, 0.0)), float)
-        at = at * rec.M_TO_UM
+        at = at / UM
         reach = 4.0 * (np.abs(points).max() + abs(c_um) + np.abs(at).max())
         curve, near = _clearance_curve(c_um, geometry, centre, reach, at)
         (seal,) = ax.plot(curve[:, 0], curve[:, 1], "k--", lw=1.0)
@@ -247,7 +224,7 @@ def _variable_record(
 
 def _last_revolutions_window(result: SimulationResult, revs: float) -> tuple[float, float]:
     """(t0, t1), s, covering the last ``revs`` revolutions of the record."""
-    keep = _last_revolutions(np.unwrap(result.dataset["shaft_angle"].values), revs)
+    keep = derived.last_revolutions(np.unwrap(result.dataset["shaft_angle"].values), revs)
     t = result.time[keep]
     return float(t[0]), float(t[-1])
 
@@ -259,6 +236,7 @@ def plot_waveform(
     axis: str | None = None,
     window: tuple[float, float] | None = None,
     baseline: SimulationResult | None = None,
+    ax: Axes | None = None,
 ) -> Figure:
     """Time history of one probe over a time window.
 
@@ -277,6 +255,8 @@ def plot_waveform(
         (t0, t1), s; default the last 5 revolutions.
     baseline : SimulationResult, optional
         No-rub run drawn underneath over the same window.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -284,7 +264,7 @@ def plot_waveform(
         Displacements in µm, angles in µrad, speeds in rpm, forces in N.
     """
     t0, t1 = _last_revolutions_window(result, WAVEFORM_REVOLUTIONS) if window is None else window
-    fig, ax = new_figure()
+    fig, ax = figure_axes(ax)
     runs = [(baseline, BASELINE_COLOUR, "baseline (no rub)"), (result, RUN_COLOUR, "run")]
     unit = ""
     for run, colour, label in runs:
@@ -316,6 +296,7 @@ def plot_contact_force(
     result: SimulationResult,
     window: tuple[float, float] | None = None,
     settle: float | None = None,
+    ax: Axes | None = None,
 ) -> Figure:
     """Close-up of the normal contact force with the contact state and revolution marks.
 
@@ -327,6 +308,8 @@ def plot_contact_force(
         (t0, t1), s; default three revolutions from just before the first contact.
     settle : float, optional
         Seconds skipped before looking for the first contact, s.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
@@ -339,7 +322,7 @@ def plot_contact_force(
     if ds.sizes["time"] == 0:
         raise ValueError(f"window {window} s holds no samples")
     t = ds["time"].values
-    fig, ax = new_figure()
+    fig, ax = figure_axes(ax)
     ax.fill_between(
         t,
         0,
@@ -368,7 +351,11 @@ def plot_contact_force(
     return fig
 
 
-def plot_speed(result: SimulationResult, baseline: SimulationResult | None = None) -> Figure:
+def plot_speed(
+    result: SimulationResult,
+    baseline: SimulationResult | None = None,
+    ax: Axes | None = None,
+) -> Figure:
     """Instantaneous drive-end speed over the whole run, rpm.
 
     Parameters
@@ -377,13 +364,17 @@ def plot_speed(result: SimulationResult, baseline: SimulationResult | None = Non
         The run.
     baseline : SimulationResult, optional
         No-rub run drawn underneath.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new report figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig, ax = new_figure()
-    fig.subplots_adjust(left=SPEED_LEFT_MARGIN_IN / fig.get_figwidth())
+    new = ax is None
+    fig, ax = figure_axes(ax)
+    if new:
+        fig.subplots_adjust(left=SPEED_LEFT_MARGIN_IN / fig.get_figwidth())
     for run, colour, label in (
         (baseline, BASELINE_COLOUR, "baseline (no rub)"),
         (result, RUN_COLOUR, "run"),
@@ -391,7 +382,7 @@ def plot_speed(result: SimulationResult, baseline: SimulationResult | None = Non
         if run is not None:
             ax.plot(
                 run.time,
-                run.dataset["drive_speed"].values * rec.RAD_S_TO_RPM,
+                run.dataset["drive_speed"].values / RPM,
                 color=colour,
                 lw=0.8,
                 label=label,

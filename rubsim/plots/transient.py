@@ -1,32 +1,33 @@
-"""Bode and polar plots of the 1X vector tracked through a run-up or coast-down.
+"""Bode plot of the 1X vector tracked through a run-up or coast-down.
 
 The 1X vector is extracted block by block on the shaft angle (a tracking filter,
-:func:`rubsim.signal.orders.order_track`), as a vibration analyser does with a keyphasor.
+:func:`rubsim.results.derived.tracked_1x`), as a vibration analyser does with a keyphasor.
 Phase is the lag of the 1X peak behind the keyphasor (shaft angle 0), in degrees.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from rubsim.plots.figures import BASELINE_COLOUR, RUN_COLOUR
-from rubsim.signal.orders import OrderTrack, order_track
+from rubsim.results.derived import tracked_1x
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import UM, peak_to_pk_pk
+
+__all__ = ["plot_tracked_bode", "tracked_1x"]
 
 
-def tracked_1x(result: SimulationResult, station: str, axis: str,
-               revs_per_block: int = 4) -> OrderTrack:
-    """The 1X vector of one probe per block of revolutions (m)."""
-    ds = result.dataset
-    x = ds["rotor_displacement"].sel(station=station, axis=axis).values
-    return order_track(x, result.time, ds["shaft_angle"].values, orders=(1.0,),
-                       revs_per_block=revs_per_block)
-
-
-def plot_tracked_bode(result: SimulationResult, station: str,
-                      baseline: SimulationResult | None = None,
-                      revs_per_block: int = 4) -> Figure:
+def plot_tracked_bode(
+    result: SimulationResult,
+    station: str,
+    baseline: SimulationResult | None = None,
+    revs_per_block: int = 4,
+    ax: Sequence[Axes] | None = None,
+) -> Figure:
     """Bode plot (1X amplitude µm pk-pk and phase lag) against speed from a transient run.
 
     Parameters
@@ -39,20 +40,26 @@ def plot_tracked_bode(result: SimulationResult, station: str,
         The same transient without rub.
     revs_per_block : int
         Revolutions per tracking block.
+    ax : pair of matplotlib.axes.Axes, optional
+        Amplitude and phase axes to draw on (default: a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig = Figure(figsize=(7.0, 5.5), layout="constrained")
-    amp_ax, ph_ax = fig.subplots(2, 1, sharex=True)
+    if ax is None:
+        fig = Figure(figsize=(7.0, 5.5), layout="constrained")
+        amp_ax, ph_ax = fig.subplots(2, 1, sharex=True)
+    else:
+        amp_ax, ph_ax = ax
+        fig = amp_ax.figure
     for run, colour, label in ((baseline, BASELINE_COLOUR, "no rub"), (result, RUN_COLOUR, "run")):
         if run is None:
             continue
         for axis, style in (("x", "-"), ("y", "--")):
             tr = tracked_1x(run, station, axis, revs_per_block)
             v = tr.vectors[:, 0]
-            amp_ax.plot(tr.speed_rpm, 2e6 * np.abs(v), style, color=colour,
+            amp_ax.plot(tr.speed_rpm, peak_to_pk_pk(np.abs(v)) / UM, style, color=colour,
                         label=f"{label}, {'horizontal' if axis == 'x' else 'vertical'}")
             ph_ax.plot(tr.speed_rpm, np.mod(-np.degrees(np.angle(v)), 360.0), style,
                        color=colour)

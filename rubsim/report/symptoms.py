@@ -11,7 +11,9 @@ in rotating machinery", Shock Vib. Dig. 21(3):
 * when the run touches: contact fraction, events per revolution, contacts per rubbing arc
   and peak normal force.
 
-Each number is measured the same way on the run and on the baseline; a symptom is *present*
+Every number comes from :mod:`rubsim.results` — the line amplitudes from the very spectra the
+figures draw (:func:`rubsim.results.derived.lateral_spectrum`) — and is measured the same way
+on the run and on the baseline; a symptom is *present*
 when the change passes a named threshold. A run compared with itself shows none. Without a
 baseline only absolute criteria apply (2X above 10 % of 1X, any contact); the rest read
 "needs a baseline".
@@ -24,14 +26,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import detrend
 
 from rubsim.errors import InputError
-from rubsim.plots import records as rec
-from rubsim.signal.contact_stats import contact_statistics
-from rubsim.signal.spectrum import Spectrum, amplitude_spectrum, band_rms
-from rubsim.signal.vibration import rms_displacement_velocity_acceleration
+from rubsim.results import derived
+from rubsim.results import records as rec
+from rubsim.signal.spectrum import Spectrum, band_rms
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import MM_S, UM, hz_to_rpm
 
 # -- thresholds -------------------------------------------------------------------------------
 #: Orbit pk-pk change flagged, fraction: steady runs of one machine repeat within a few per
@@ -175,14 +176,9 @@ def inter_harmonic(frequency_hz: np.ndarray, speed_hz: float) -> np.ndarray:
 
 def _harmonic_lines(spec: Spectrum, speed_hz: float, lo: float, hi: float):
     """(order, amplitude) of each harmonic n·1X in [lo, hi] Hz: the largest bin within ±1 bin."""
-    f, a = spec.frequency_hz, spec.amplitude
-    df = f[1] - f[0]
-    out = []
-    for n in range(max(1, int(np.ceil(lo / speed_hz))), int(np.floor(hi / speed_hz)) + 1):
-        i = round(n * speed_hz / df)
-        if i + 1 < f.size:
-            out.append((n, float(a[max(i - 1, 0):i + 2].max())))
-    return out
+    ns = list(range(max(1, int(np.ceil(lo / speed_hz))), int(np.floor(hi / speed_hz)) + 1))
+    amps = derived.line_amplitudes(spec, speed_hz, ns, search_bins=1) if ns else []
+    return [(n, float(a)) for n, a in zip(ns, amps, strict=True) if math.isfinite(a)]
 
 
 def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> ModeExcitation:
@@ -229,50 +225,6 @@ def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> Mod
     )
 
 
-def whole_revolutions(theta: np.ndarray) -> np.ndarray:
-    """Mask of the samples covering a whole number of revolutions from the first one.
-
-    Parameters
-    ----------
-    theta : numpy.ndarray
-        Unwrapped shaft angle, rad.
-    """
-    revs = np.floor((theta[-1] - theta[0]) / (2.0 * np.pi))
-    return theta - theta[0] < revs * 2.0 * np.pi if revs >= 1 else np.ones(theta.size, bool)
-
-
-def torsion_spectrum(result: SimulationResult, station: str, settle: float | None) -> Spectrum:
-    """Hann spectrum of the linearly detrended torsion at ``station`` (whole revolutions), µrad.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-    station : str
-        Station label.
-    settle : float or None
-        Seconds skipped at the start, s (see :func:`rubsim.plots.records.resolve_settle`).
-    """
-    keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
-    tz = detrend(rec.torsion_urad(result, station, settle)[keep], type="linear")
-    return amplitude_spectrum(tz, result.sample_rate, "hann", unit="µrad")
-
-
-def housing_spectrum(result: SimulationResult, axis: str, settle: float | None) -> Spectrum:
-    """Hann spectrum of the housing displacement along ``axis`` (whole revolutions), µm.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run (with a housing).
-    axis : {"x", "y"}
-        x horizontal, y vertical up.
-    settle : float or None
-        Seconds skipped at the start, s (see :func:`rubsim.plots.records.resolve_settle`).
-    """
-    keep = whole_revolutions(rec.shaft_angle_rad(result, settle))
-    values = rec.housing_record(result, axis, settle)[0][keep]
-    return amplitude_spectrum(values - values.mean(), result.sample_rate, "hann", unit="µm")
 _AXES = ("x", "y")
 _ORDER_NAMES = {2.0: "2x", 3.0: "3x", 4.0: "4x", 0.5: "half_x", 1.0 / 3.0: "third_x"}
 _ORDER_TEXT = {2.0: "2X", 3.0: "3X", 4.0: "4X", 0.5: "½X", 1.0 / 3.0: "⅓X"}
@@ -334,36 +286,37 @@ class _Measure:
 
 # -- measuring -------------------------------------------------------------------------------
 def _lateral_measures(result: SimulationResult, settle: float | None) -> list:
-    """Pk-pk, harmonic ratios and high-frequency RMS of the x and y probes of every station."""
-    theta = rec.shaft_angle_rad(result, settle)
+    """Pk-pk, harmonic ratios and high-frequency RMS of the x and y probes of every station.
+
+    The lines are read off the probe's spectrum (:func:`derived.lateral_spectrum`, the one the
+    spectrum figures draw) with :func:`derived.line_amplitudes`.
+    """
     speed = rec.mean_speed_hz(result, settle)
     fs = result.sample_rate
     lines = (*HARMONIC_ORDERS, *SUBHARMONIC_ORDERS)
-    probes = [(st, axis) for st in result.stations for axis in _AXES]
-    records = np.array([rec.lateral_um(result, st, axis, settle) for st, axis in probes])
-    amplitude = np.abs(rec.order_vectors(records, theta, (1.0, *lines)))
     f_lo = min(HIGH_FREQUENCY_START_ORDER * speed, fs / 2.0)
     out = []
-    for (station, axis), x, amp in zip(probes, records, amplitude, strict=True):
-        out.append(_Measure(f"orbit_pp_{axis}", station, float(np.ptp(x)), "µm", "change"))
-        usable = amp[0] > ORDER_REFERENCE_FLOOR_UM
-        for order, a in zip(lines, amp[1:], strict=True):
-            rule = "line" if order in HARMONIC_ORDERS else "subline"
-            out.append(
-                _Measure(
-                    f"ratio_{_ORDER_NAMES[order]}_{axis}",
-                    station,
-                    100.0 * a / amp[0] if usable else math.nan,
-                    "% of 1X",
-                    rule,
+    for station in result.stations:
+        for axis in _AXES:
+            x = rec.lateral_um(result, station, axis, settle)
+            spec = derived.lateral_spectrum(result, station, axis, settle)
+            amp = derived.line_amplitudes(spec, speed, (1.0, *lines))
+            out.append(_Measure(f"orbit_pp_{axis}", station, float(np.ptp(x)), "µm", "change"))
+            usable = amp[0] > ORDER_REFERENCE_FLOOR_UM
+            for order, a in zip(lines, amp[1:], strict=True):
+                rule = "line" if order in HARMONIC_ORDERS else "subline"
+                out.append(
+                    _Measure(
+                        f"ratio_{_ORDER_NAMES[order]}_{axis}",
+                        station,
+                        100.0 * a / amp[0] if usable else math.nan,
+                        "% of 1X",
+                        rule,
+                    )
                 )
-            )
-        floor = HIGH_FREQUENCY_FLOOR_FRACTION * float(np.std(x))
-        out.append(
-            _Measure(
-                f"hf_rms_{axis}", station, band_rms(x, fs, f_lo, fs / 2.0), "µm RMS", "hf", floor
-            )
-        )
+            floor = HIGH_FREQUENCY_FLOOR_FRACTION * float(np.std(x))
+            hf = band_rms(x, fs, f_lo, fs / 2.0)
+            out.append(_Measure(f"hf_rms_{axis}", station, hf, "µm RMS", "hf", floor))
     return out
 
 
@@ -371,14 +324,12 @@ def _housing_measures(result: SimulationResult, settle: float | None) -> list:
     """Housing x and y displacement (µm), velocity (mm/s) and acceleration (m/s²) RMS."""
     if not rec.has_housing(result):
         return []
-    fs = result.sample_rate
     out = []
     for axis in _AXES:
-        metres = rec.housing_record(result, axis, settle)[0] / rec.M_TO_UM
-        rms = rms_displacement_velocity_acceleration(metres, fs, 0.0, fs / 2.0)
+        rms = derived.housing_vibration(result, axis, settle)
         for name, value, unit in (
-            ("disp", rms.displacement_rms * 1e6, "µm RMS"),
-            ("vel", rms.velocity_rms * 1e3, "mm/s RMS"),
+            ("disp", rms.displacement_rms / UM, "µm RMS"),
+            ("vel", rms.velocity_rms / MM_S, "mm/s RMS"),
             ("acc", rms.acceleration_rms, "m/s² RMS"),
         ):
             out.append(
@@ -394,18 +345,13 @@ def _housing_measures(result: SimulationResult, settle: float | None) -> list:
     return out
 
 
-def _detrended_rms(values: np.ndarray) -> float:
-    """RMS about a straight line (a drifting rigid-body mode or a ramp is not vibration)."""
-    return float(np.sqrt(np.mean(detrend(values, type="linear") ** 2)))
-
-
 def _torsion_speed_measures(result: SimulationResult, settle: float | None) -> list:
     """Torsional RMS of every station (µrad) and the drive-end speed ripple (rpm RMS)."""
     out = [
         _Measure(
             "torsion_rms",
             st,
-            _detrended_rms(rec.torsion_urad(result, st, settle)),
+            derived.detrended_rms(rec.torsion_urad(result, st, settle)),
             "µrad RMS",
             "growth",
             SENSOR_FLOOR["µrad RMS"],
@@ -421,12 +367,7 @@ def _torsion_speed_measures(result: SimulationResult, settle: float | None) -> l
 
 def _contact_measures(result: SimulationResult, settle: float | None) -> list:
     """Contact fraction, events per revolution, contacts per arc, peak normal force."""
-    ds = rec.settled(result, settle)
-    stats = contact_statistics(
-        ds["normal_force"].values,
-        1.0 / result.sample_rate,
-        shaft_angle=rec.shaft_angle_rad(result, settle),
-    )
+    stats = derived.contact_stats(result, settle)
     probe = str(result.dataset.attrs.get("contact_station") or "contact")
     peak = stats.peak_force_max_n if math.isfinite(stats.peak_force_max_n) else 0.0
     return [
@@ -446,9 +387,9 @@ def _mode_measures(
     if not torsional_hz:
         return []
     station = str(result.dataset.attrs.get("contact_station") or result.stations[0])
-    spec = torsion_spectrum(result, station, settle)
+    spec = derived.torsion_spectrum(result, station, settle)
     speed = rec.mean_speed_hz(result, settle)
-    level = _detrended_rms(rec.torsion_urad(result, station, settle))
+    level = derived.detrended_rms(rec.torsion_urad(result, station, settle))
     out = []
     for k, f in enumerate(torsional_hz, 1):
         ex = mode_excitation(spec, f, speed)
@@ -564,7 +505,8 @@ def _check_comparable(result: SimulationResult, baseline: SimulationResult) -> N
     base_speed = rec.mean_speed_hz(baseline, None)
     if abs(speed / base_speed - 1.0) > SAME_SPEED_TOLERANCE:
         raise InputError(
-            f"baseline runs at {60 * base_speed:.0f} rpm, the run at {60 * speed:.0f} rpm: "
+            f"baseline runs at {hz_to_rpm(base_speed):.0f} rpm, the run at {hz_to_rpm(speed):.0f} "
+            "rpm: "
             "compare runs at the same speed"
         )
 

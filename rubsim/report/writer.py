@@ -20,12 +20,14 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from rubsim.atomic import atomic_dir, check_output_dir, write_text_atomic
-from rubsim.plots import records as rec
+from rubsim.jsonable import to_jsonable
 from rubsim.plots import spectra, time_domain, transient
 from rubsim.plots.figures import save_figure
 from rubsim.report import symptoms as sym
 from rubsim.report.markdown import md_text
+from rubsim.results import records as rec
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import hz_to_rpm
 
 #: Values below this (in any reported unit: µm, %, µrad, rpm, ...) print as "≈0": they are
 #: round-off of an unexcited record, and 1e-15 in a table only distracts.
@@ -33,19 +35,6 @@ TINY = 1e-9
 
 NaturalFrequencies = Mapping[str, Sequence[float]]
 _FigureSpec = tuple[str, str, str, Callable[[], Figure]]  # section, file, caption, make
-
-
-def _clean(value):
-    """JSON-safe copy: NaN/inf → None, numpy scalars → Python, tuples → lists."""
-    if isinstance(value, Mapping):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, str):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _run_block(result: SimulationResult, settle: float | None) -> dict:
@@ -56,7 +45,7 @@ def _run_block(result: SimulationResult, settle: float | None) -> dict:
         "duration_s": float(t[-1] - t[0] + 1.0 / result.sample_rate),
         "settle_s": rec.resolve_settle(result, settle),
         "sample_rate_hz": result.sample_rate,
-        "mean_speed_rpm": 60.0 * rec.mean_speed_hz(result, settle),
+        "mean_speed_rpm": hz_to_rpm(rec.mean_speed_hz(result, settle)),
         "speed_varies": rec.speed_varies(result, settle),
         "stations": result.stations,
         "contact_station": result.dataset.attrs.get("contact_station") or None,
@@ -104,7 +93,7 @@ def report_json(
         }
         for s in table
     }
-    return _clean(
+    return to_jsonable(
         {
             "symptoms": entries,
             "n_present": sum(s.present for s in table),

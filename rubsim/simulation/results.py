@@ -184,6 +184,13 @@ class SimulationResult:
         t = self.time
         return 1.0 / (t[1] - t[0])
 
+    @property
+    def plot(self):
+        """Figure shortcuts, e.g. ``run.plot.orbit("seal")`` (:mod:`rubsim.plots.accessors`)."""
+        from rubsim.plots.accessors import RunPlots
+
+        return RunPlots(self)
+
     def after(self, settle: float) -> xr.Dataset:
         """The records from ``settle`` seconds on (statistics skip the start-up transient)."""
         t0 = float(self.time[0]) + settle

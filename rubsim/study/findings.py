@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rubsim.plots import records as rec
 from rubsim.report import symptoms as sym
-from rubsim.signal.contact_stats import contact_statistics
+from rubsim.results import derived
+from rubsim.results import records as rec
 from rubsim.simulation.results import SimulationResult
 
 #: The paper's "2 to 4 contacts per rubbing arc", allowing half a contact either side.
@@ -158,9 +158,7 @@ def check_high_frequency(table: SymptomTable, speed_rpm, station="bearing2",
 
 def contact_stats(result: SimulationResult, settle: float):
     """Contact statistics of the settled record."""
-    ds = result.after(settle)
-    return contact_statistics(ds["normal_force"].values, 1.0 / result.sample_rate,
-                              shaft_angle=rec.shaft_angle_rad(result, settle))
+    return derived.contact_stats(result, settle)
 
 
 def _arc_peaks(result: SimulationResult, settle: float) -> np.ndarray:
@@ -326,7 +324,7 @@ def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_h
                         scheme: str = "implicit") -> Finding:
     """The housing responds at its horizontal natural frequency: an inter-harmonic peak there
     (the same detector as the torsional modes) and housing RMS above the sensor floor."""
-    ex = sym.mode_excitation(sym.housing_spectrum(rub, "x", settle), housing_x_hz,
+    ex = sym.mode_excitation(derived.housing_spectrum(rub, "x", settle), housing_x_hz,
                              rec.mean_speed_hz(rub, settle))
     disp = table["housing_disp_rms_x_housing"]
     held = ex.excited and disp.present  # the housing RMS symptom of `rubsim report`

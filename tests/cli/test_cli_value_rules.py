@@ -7,14 +7,9 @@ item 3 (non-finite and absurd option values), through the shared limits.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
+from synthetic import make_result
 from typer.testing import CliRunner
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "report"))
-from test_report_synthetic import make_result
 
 from rubsim.cli import app
 

@@ -13,7 +13,7 @@ import re
 import pytest
 
 MODULES = (
-    "rubsim.plots.records",
+    "rubsim.results.records",
     "rubsim.plots.figures",
     "rubsim.plots.spectra",
     "rubsim.plots.time_domain",

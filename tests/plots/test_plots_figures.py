@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic import SETTLE, make_result
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "report"))
-from test_report_synthetic import SETTLE, make_result
-
-from rubsim.plots import records
 from rubsim.plots import time_domain as td
 from rubsim.plots.figures import save_figure
+from rubsim.results import derived, records
 from rubsim.simulation.results import SimulationResult
 
 RUB = make_result(rub=True)
@@ -122,7 +119,7 @@ def test_order_vectors_follow_the_shaft_angle():
     t = np.linspace(0.0, 2.0, 4001)
     theta = 2 * np.pi * (10.0 * t + 2.0 * t**2)  # 10 -> 18 rev/s
     x = 3.0 * np.cos(theta + 0.2) + 0.5 * np.cos(2 * theta) + 0.25 * np.sin(0.5 * theta)
-    v = records.order_vectors(x, theta, (0.5, 1.0, 2.0))[0]
+    v = derived.order_vectors(x, theta, (0.5, 1.0, 2.0))[0]
     np.testing.assert_allclose(np.abs(v), [0.25, 3.0, 0.5], atol=1e-9)
     assert np.angle(v[1]) == pytest.approx(0.2)
 

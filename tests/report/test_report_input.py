@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 
 import pytest
-from test_report_synthetic import make_result
+from synthetic import make_result
 
 from rubsim.report.markdown import md_text
 from rubsim.report.writer import write_report

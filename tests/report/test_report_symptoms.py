@@ -1,4 +1,4 @@
-"""The rub symptom table on synthetic runs (tests/report/test_report_synthetic.py).
+"""The rub symptom table on synthetic runs (tests/synthetic.py).
 
 The rub run carries 15 % 2X and 8 % 3X in x (17 % and 8.6 % in y), orbits 20 % smaller,
 three contacts per rubbing arc once per revolution, and housing/torsional ringing; the
@@ -12,7 +12,7 @@ import dataclasses
 import math
 
 import pytest
-from test_report_synthetic import SETTLE, STATIONS, make_result
+from synthetic import SETTLE, STATIONS, make_result
 
 from rubsim.report.symptoms import (
     HARMONIC_ABSOLUTE_PERCENT,

@@ -6,7 +6,7 @@ import json
 import re
 
 import pytest
-from test_report_synthetic import SETTLE, make_result
+from synthetic import SETTLE, make_result
 
 from rubsim.report.writer import report_json, write_report
 

@@ -10,15 +10,11 @@ torsional resonance added to a harmonic comb.
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "report"))
-from test_report_synthetic import SETTLE, make_result
+from synthetic import SETTLE, make_result
 
 from rubsim.report import symptoms as sym
 from rubsim.signal.spectrum import amplitude_spectrum

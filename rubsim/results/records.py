@@ -1,29 +1,24 @@
 """Probe records of a :class:`~rubsim.simulation.results.SimulationResult` in the field's units.
 
-The plots and the symptom table read the same records the same way: after the start-up
-transient (``settle``), lateral displacements in µm, torsion in µrad, speed in rpm, forces
-in N (docs/conventions.md, Units). Shaft orders are fitted against the recorded shaft angle
-(:func:`rubsim.signal.orders.fit_orders`), so they stay correct when the speed ripples.
+The figures, the symptom table and the paper study read the records through this module,
+the same way: after the start-up transient (``settle``, :func:`resolve_settle`), lateral
+displacements in µm, torsion in µrad, speed in rpm, forces in N (docs/conventions.md,
+Units; the conversions are :mod:`rubsim.units`). Derived signals (spectra, orbits, RMS,
+contact statistics) are in :mod:`rubsim.results.derived`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 from scipy.signal import detrend
 
-from rubsim.signal.orders import fit_orders, fundamental_order
 from rubsim.simulation.options import check_settle, default_settle
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import RPM, UM, URAD
 
-M_TO_UM = 1e6
-RAD_TO_URAD = 1e6
-RAD_S_TO_RPM = 60.0 / (2.0 * np.pi)
 TWO_PI = 2.0 * np.pi
-
-#: Part of a short record skipped when no settle time is given, as the simulation's own
-#: statistics do (``RunOptions.settle_s``: 1 s, or a fifth of a run shorter than 5 s).
 
 #: A run whose mean speed moves by more than this fraction over the record is treated as a
 #: run-up/coast-down (waterfall over speed); torsional ripple stays far below 2 %.
@@ -60,8 +55,7 @@ def settled(result: SimulationResult, settle: float | None) -> xr.Dataset:
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     return result.after(resolve_settle(result, settle))
 
@@ -74,8 +68,7 @@ def time_s(result: SimulationResult, settle: float | None) -> NDArray[np.float64
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     return settled(result, settle)["time"].values
 
@@ -94,12 +87,11 @@ def lateral_um(
     axis : {"x", "y"}
         x horizontal, y vertical up.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     ds = settled(result, settle)
     _check_label(result, "station", station)
-    return ds["rotor_displacement"].sel(station=station, axis=axis).values * M_TO_UM
+    return ds["rotor_displacement"].sel(station=station, axis=axis).values / UM
 
 
 def relative_um(result: SimulationResult, axis: str, settle: float | None) -> NDArray:
@@ -112,11 +104,11 @@ def relative_um(result: SimulationResult, axis: str, settle: float | None) -> ND
     axis : {"x", "y"}
         x horizontal, y vertical up.
     settle : float or None
-        Seconds skipped at the start, s (see :func:`resolve_settle`).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     if "relative_displacement" not in result.dataset:
         raise ValueError("this run has no relative_displacement (no housing or no contact)")
-    return settled(result, settle)["relative_displacement"].sel(axis=axis).values * M_TO_UM
+    return settled(result, settle)["relative_displacement"].sel(axis=axis).values / UM
 
 
 def torsion_urad(result: SimulationResult, station: str, settle: float | None) -> NDArray:
@@ -129,11 +121,10 @@ def torsion_urad(result: SimulationResult, station: str, settle: float | None) -
     station : str
         Station label.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     _check_label(result, "station", station)
-    return settled(result, settle)["torsion"].sel(station=station).values * RAD_TO_URAD
+    return settled(result, settle)["torsion"].sel(station=station).values / URAD
 
 
 def housing_record(
@@ -148,8 +139,7 @@ def housing_record(
     dof : {"x", "y", "z", "rx", "ry", "rz"}
         Housing degree of freedom.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
 
     Returns
     -------
@@ -160,7 +150,7 @@ def housing_record(
     """
     if not has_housing(result):
         raise ValueError("this run has no housing records")
-    values = settled(result, settle)["housing"].sel(housing_dof=dof).values * 1e6
+    values = settled(result, settle)["housing"].sel(housing_dof=dof).values / UM  # or / URAD
     return values, ("µrad" if dof in ROTATIONAL_HOUSING_DOFS else "µm")
 
 
@@ -183,10 +173,9 @@ def speed_rpm(result: SimulationResult, settle: float | None) -> NDArray[np.floa
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
-    return settled(result, settle)["drive_speed"].values * RAD_S_TO_RPM
+    return settled(result, settle)["drive_speed"].values / RPM
 
 
 def shaft_angle_rad(result: SimulationResult, settle: float | None) -> NDArray[np.float64]:
@@ -197,8 +186,7 @@ def shaft_angle_rad(result: SimulationResult, settle: float | None) -> NDArray[n
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     return np.unwrap(settled(result, settle)["shaft_angle"].values)
 
@@ -211,8 +199,7 @@ def mean_speed_hz(result: SimulationResult, settle: float | None) -> float:
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     t = time_s(result, settle)
     theta = shaft_angle_rad(result, settle)
@@ -229,12 +216,12 @@ def nominal_speed_rpm(result: SimulationResult, settle: float | None) -> NDArray
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s (see :func:`resolve_settle`).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     ds = settled(result, settle)
     if "nominal_speed" in ds:
-        return ds["nominal_speed"].values * RAD_S_TO_RPM
-    rpm = ds["drive_speed"].values * RAD_S_TO_RPM
+        return ds["nominal_speed"].values / RPM
+    rpm = ds["drive_speed"].values / RPM
     return rpm - detrend(rpm, type="linear")
 
 
@@ -246,7 +233,7 @@ def speed_ripple_rpm(result: SimulationResult, settle: float | None) -> NDArray[
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s (see :func:`resolve_settle`).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     return speed_rpm(result, settle) - nominal_speed_rpm(result, settle)
 
@@ -259,68 +246,10 @@ def speed_varies(result: SimulationResult, settle: float | None) -> bool:
     result : SimulationResult
         The run.
     settle : float or None
-        Seconds skipped at the start, s; None for the run's saved ``settle`` option, else
-        1 s or a fifth of a record shorter than 5 s (as ``RunOptions.settle_s``).
+        Seconds skipped at the start, s (None: see :func:`resolve_settle`).
     """
     trend = nominal_speed_rpm(result, settle)
     return bool(np.ptp(trend) > SPEED_VARYING_FRACTION * max(abs(float(trend.mean())), 1e-12))
-
-
-def order_vectors(
-    rows: ArrayLike, shaft_angle: ArrayLike, orders: ArrayLike
-) -> NDArray[np.complex128]:
-    """Order vectors ``A e^{iφ}`` (units of the rows) fitted against the shaft angle.
-
-    Parameters
-    ----------
-    rows : array_like, shape (n,) or (n_rows, n)
-        Records sharing the shaft angle, any unit.
-    shaft_angle : array_like, shape (n,)
-        Unwrapped shaft angle, rad.
-    orders : array_like
-        Shaft orders (> 0), e.g. (1/3, 0.5, 1, 2, 3).
-
-    Returns
-    -------
-    ndarray of complex, shape (n_rows, n_orders)
-        One row per record (a single row for 1-D input). The fit uses the longest leading
-        part holding whole periods of the orders' common sub-harmonic (6 revolutions for ⅓X
-        and ½X) when there is one, so the orders are orthogonal and do not leak into each
-        other.
-    """
-    rows = np.atleast_2d(np.asarray(rows, dtype=float))
-    theta = np.asarray(shaft_angle, dtype=float)
-    k = np.asarray(orders, dtype=float)
-    period = TWO_PI / fundamental_order(k)
-    whole = np.floor((theta[-1] - theta[0]) / period) * period
-    use = theta - theta[0] < whole if whole > 0 else np.ones(theta.size, bool)
-    _, vectors, _ = fit_orders(rows[:, use], theta[use], k)
-    return vectors
-
-
-def synthesise_orders(
-    x: ArrayLike, shaft_angle: ArrayLike, orders: ArrayLike
-) -> NDArray[np.float64]:
-    """The order-filtered record: the sum of the fitted order components, without DC.
-
-    Parameters
-    ----------
-    x : array_like, shape (n,)
-        Record, any unit.
-    shaft_angle : array_like, shape (n,)
-        Unwrapped shaft angle, rad.
-    orders : array_like
-        Orders kept (> 0), e.g. (1,) for the 1X-filtered record.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        Filtered record, units of x.
-    """
-    theta = np.asarray(shaft_angle, dtype=float)
-    k = np.asarray(orders, dtype=float)
-    vectors = order_vectors(x, theta, k)[0]
-    return (np.exp(1j * np.outer(theta, k)) @ vectors).real
 
 
 def contact_geometry(result: SimulationResult) -> dict:

@@ -1,0 +1,514 @@
+"""Derived signals of a run — spectra, orbits, RMS, contact statistics — computed one way.
+
+The figures (:mod:`rubsim.plots`), the symptom table (:mod:`rubsim.report.symptoms`) and the
+paper study (:mod:`rubsim.study`) all take their numbers from here, so a line read off a
+figure is the number in the table.
+
+Spectra: every spectrum analyses the settled record (:func:`rubsim.results.records.settled`)
+trimmed to :func:`spectrum_mask` — the longest leading part holding a whole number of
+:data:`SPECTRUM_BLOCK_REVS` revolutions (whole revolutions when the record is shorter) — with
+its mean removed (torsion: a straight line, as a free rigid-body twist may drift), a Hann
+window and peak scaling (:func:`rubsim.signal.spectrum.amplitude_spectrum`). At constant speed
+every shaft order from ⅓X up then falls on a bin and shows its true amplitude;
+:func:`line_amplitudes` reads the lines off such a spectrum.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.signal import detrend
+
+from rubsim.results import records as rec
+from rubsim.signal.contact_stats import ContactStatistics, contact_statistics
+from rubsim.signal.full_spectrum import FullSpectrum, full_spectrum
+from rubsim.signal.orders import OrderTrack, fit_orders, fundamental_order, order_track
+from rubsim.signal.spectrum import Spectrum, amplitude_spectrum
+from rubsim.signal.vibration import BandVibration, rms_displacement_velocity_acceleration
+from rubsim.signal.waterfall import Waterfall, waterfall_speed, waterfall_time
+from rubsim.simulation.results import SimulationResult
+from rubsim.units import UM
+
+TWO_PI = 2.0 * np.pi
+#: Revolutions per spectrum block: whole periods of ⅓X and ½X (and so of every order kX
+#: with k a multiple of ⅙), so the sub-harmonics the symptom table reads fall on bins.
+SPECTRUM_BLOCK_REVS = 6
+#: Revolutions drawn on an orbit: enough to show rub's revolution-to-revolution scatter,
+#: few enough that the mean orbit stays readable.
+ORBIT_REVOLUTIONS = 10
+#: Rows of a waterfall over time (fewer when the record is short).
+WATERFALL_ROWS = 12
+#: Shortest waterfall segment, revolutions (resolution of a quarter order).
+WATERFALL_MIN_REVS = 4
+
+
+# -- spectra ----------------------------------------------------------------------------------
+def whole_revolutions(theta: ArrayLike, block: int = 1) -> NDArray[np.bool_]:
+    """Mask of the leading samples spanning a whole number of ``block``-revolution blocks.
+
+    Parameters
+    ----------
+    theta : array_like
+        Unwrapped shaft angle, rad.
+    block : int
+        Revolutions per block; when not even one block fits, whole revolutions are kept
+        (all samples when not even one revolution fits).
+
+    Returns
+    -------
+    ndarray of bool
+        True for the samples kept.
+    """
+    theta = np.asarray(theta, dtype=float)
+    revs = np.floor((theta[-1] - theta[0]) / TWO_PI)
+    if revs >= block:
+        revs = np.floor(revs / block) * block
+    if revs < 1:
+        return np.ones(theta.size, bool)
+    return theta - theta[0] < revs * TWO_PI
+
+
+def spectrum_mask(result: SimulationResult, settle: float | None) -> NDArray[np.bool_]:
+    """Samples of the settled record every spectrum analyses (see the module docstring).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    ndarray of bool
+        Mask over the settled samples.
+    """
+    return whole_revolutions(rec.shaft_angle_rad(result, settle), SPECTRUM_BLOCK_REVS)
+
+
+def record_spectrum(
+    values: ArrayLike,
+    result: SimulationResult,
+    settle: float | None,
+    unit: str = "",
+    trend: str = "mean",
+) -> Spectrum:
+    """The one spectrum path: a settled record of ``result`` over :func:`spectrum_mask`.
+
+    Parameters
+    ----------
+    values : array_like
+        The settled record (as long as :func:`rubsim.results.records.time_s`), any unit.
+    result : SimulationResult
+        The run it belongs to (shaft angle, sample rate).
+    settle : float or None
+        Seconds skipped at the start, s (as used to take ``values``).
+    unit : str
+        Unit of ``values``, stored with the spectrum.
+    trend : {"mean", "linear"}
+        What is removed before the Hann window.
+
+    Returns
+    -------
+    Spectrum
+        Peak amplitude per bin, units of ``values``.
+    """
+    values = np.asarray(values, dtype=float)[spectrum_mask(result, settle)]
+    return amplitude_spectrum(values, result.sample_rate, "hann", detrend=trend, unit=unit)
+
+
+def lateral_spectrum(
+    result: SimulationResult, station: str, axis: str, settle: float | None
+) -> Spectrum:
+    """Spectrum of one shaft probe, µm (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    axis : {"x", "y"}
+        Probe direction.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    Spectrum
+    """
+    return record_spectrum(rec.lateral_um(result, station, axis, settle), result, settle, "µm")
+
+
+def housing_spectrum(result: SimulationResult, dof: str, settle: float | None) -> Spectrum:
+    """Spectrum of one housing DOF, µm (translations) or µrad (rotations), peak.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run (with housing records).
+    dof : {"x", "y", "z", "rx", "ry", "rz"}
+        Housing degree of freedom.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    Spectrum
+    """
+    values, unit = rec.housing_record(result, dof, settle)
+    return record_spectrum(values, result, settle, unit)
+
+
+def torsion_spectrum(result: SimulationResult, station: str, settle: float | None) -> Spectrum:
+    """Spectrum of the torsion at ``station`` about a straight line, µrad (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    Spectrum
+    """
+    values = rec.torsion_urad(result, station, settle)
+    return record_spectrum(values, result, settle, "µrad", trend="linear")
+
+
+def speed_spectrum(result: SimulationResult, settle: float | None) -> Spectrum:
+    """Spectrum of the drive-end speed ripple (an encoder's view), rpm (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    Spectrum
+    """
+    return record_spectrum(rec.speed_ripple_rpm(result, settle), result, settle, "rpm")
+
+
+def force_spectrum(result: SimulationResult, settle: float | None) -> Spectrum:
+    """Spectrum of the normal contact force, N (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    Spectrum
+    """
+    force = rec.settled(result, settle)["normal_force"].values
+    return record_spectrum(force, result, settle, "N")
+
+
+def orbit_full_spectrum(
+    result: SimulationResult, station: str, settle: float | None
+) -> FullSpectrum:
+    """Full (forward / reverse) spectrum of the orbit at ``station``, µm (radius).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    FullSpectrum
+        > 0 Hz forward whirl, < 0 Hz reverse (docs/conventions.md).
+    """
+    keep = spectrum_mask(result, settle)
+    x, y = (rec.lateral_um(result, station, a, settle)[keep] for a in ("x", "y"))
+    return full_spectrum(x, y, result.sample_rate, "hann", unit="µm")
+
+
+def line_amplitudes(
+    spectrum: Spectrum, speed_hz: float, orders: Sequence[float], search_bins: int = 0
+) -> NDArray[np.float64]:
+    """Amplitude of the lines ``order × speed_hz`` read off a spectrum.
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+        A spectrum of :func:`record_spectrum`: at constant speed its orders fall on bins, and
+        under the Hann window a line leaks into its two neighbours only, so the nearest bin
+        is the line's amplitude as long as no other line is within two bins (⅓X and ½X: a
+        record of 12 revolutions or more).
+    speed_hz : float
+        Shaft speed, Hz.
+    orders : sequence of float
+        Shaft orders (> 0).
+    search_bins : int
+        Take the largest bin within this many bins of the nearest one (1 reads a line that
+        drifted off its bin whole, at the cost of picking up a neighbour's leakage).
+
+    Returns
+    -------
+    ndarray
+        One amplitude per order, units of the spectrum (NaN above the Nyquist frequency).
+    """
+    f, a = spectrum.frequency_hz, spectrum.amplitude
+    df = f[1] - f[0]
+    out = np.full(len(orders), np.nan)
+    for j, order in enumerate(orders):
+        k = int(round(order * speed_hz / df))
+        if k < f.size:
+            out[j] = a[max(k - search_bins, 0):k + search_bins + 1].max()
+    return out
+
+
+# -- orbits and order fits --------------------------------------------------------------------
+def order_vectors(
+    rows: ArrayLike, shaft_angle: ArrayLike, orders: ArrayLike
+) -> NDArray[np.complex128]:
+    """Order vectors ``A e^{iφ}`` (units of the rows) fitted against the shaft angle.
+
+    Parameters
+    ----------
+    rows : array_like, shape (n,) or (n_rows, n)
+        Records sharing the shaft angle, any unit.
+    shaft_angle : array_like, shape (n,)
+        Unwrapped shaft angle, rad.
+    orders : array_like
+        Shaft orders (> 0), e.g. (1/3, 0.5, 1, 2, 3).
+
+    Returns
+    -------
+    ndarray of complex, shape (n_rows, n_orders)
+        One row per record (a single row for 1-D input). The fit uses the longest leading
+        part holding whole periods of the orders' common sub-harmonic (6 revolutions for ⅓X
+        and ½X) when there is one, so the orders are orthogonal and do not leak into each
+        other.
+    """
+    rows = np.atleast_2d(np.asarray(rows, dtype=float))
+    theta = np.asarray(shaft_angle, dtype=float)
+    k = np.asarray(orders, dtype=float)
+    period = TWO_PI / fundamental_order(k)
+    whole = np.floor((theta[-1] - theta[0]) / period) * period
+    use = theta - theta[0] < whole if whole > 0 else np.ones(theta.size, bool)
+    _, vectors, _ = fit_orders(rows[:, use], theta[use], k)
+    return vectors
+
+
+def synthesise_orders(
+    x: ArrayLike, shaft_angle: ArrayLike, orders: ArrayLike
+) -> NDArray[np.float64]:
+    """The order-filtered record: the sum of the fitted order components, without DC.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Record, any unit.
+    shaft_angle : array_like, shape (n,)
+        Unwrapped shaft angle, rad.
+    orders : array_like
+        Orders kept (> 0), e.g. (1,) for the 1X-filtered record.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Filtered record, units of x.
+    """
+    theta = np.asarray(shaft_angle, dtype=float)
+    k = np.asarray(orders, dtype=float)
+    vectors = order_vectors(x, theta, k)[0]
+    return (np.exp(1j * np.outer(theta, k)) @ vectors).real
+
+
+def last_revolutions(theta: ArrayLike, revolutions: float) -> NDArray[np.bool_]:
+    """Mask of the samples in the last ``revolutions`` turns of the shaft.
+
+    Parameters
+    ----------
+    theta : array_like
+        Unwrapped shaft angle, rad.
+    revolutions : float
+        Turns kept.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    theta = np.asarray(theta, dtype=float)
+    return theta >= theta[-1] - revolutions * TWO_PI
+
+
+def orbit(
+    result: SimulationResult,
+    station: str,
+    settle: float | None = None,
+    orders: Sequence[float] | None = None,
+    relative: bool = False,
+    revolutions: float = ORBIT_REVOLUTIONS,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """(x, y, θ) of the last orbit revolutions, µm and rad.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+    orders : sequence of float, optional
+        Keep only these shaft orders (fitted on the settled record's shaft angle).
+    relative : bool
+        The rotor relative to the seal (``relative_displacement``) instead of ``station``.
+    revolutions : float
+        Last revolutions returned.
+
+    Returns
+    -------
+    x, y : ndarray
+        Horizontal and vertical displacement, µm.
+    theta : ndarray
+        Unwrapped shaft angle, rad.
+    """
+    theta = rec.shaft_angle_rad(result, settle)
+    if relative:
+        x, y = (rec.relative_um(result, a, settle) for a in ("x", "y"))
+    else:
+        x, y = (rec.lateral_um(result, station, a, settle) for a in ("x", "y"))
+    if orders is not None:
+        x, y = (synthesise_orders(s, theta, orders) for s in (x, y))
+    keep = last_revolutions(theta, revolutions)
+    return x[keep], y[keep], theta[keep]
+
+
+def tracked_1x(
+    result: SimulationResult, station: str, axis: str, revs_per_block: int = 4
+) -> OrderTrack:
+    """The 1X vector of one probe per block of revolutions over the whole run (m).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run (a run-up or coast-down, typically).
+    station : str
+        Station label.
+    axis : {"x", "y"}
+        Probe direction.
+    revs_per_block : int
+        Revolutions per tracking block.
+
+    Returns
+    -------
+    OrderTrack
+        Vectors in m, speed in rpm per block.
+    """
+    ds = result.dataset
+    x = ds["rotor_displacement"].sel(station=station, axis=axis).values
+    return order_track(x, result.time, ds["shaft_angle"].values, orders=(1.0,),
+                       revs_per_block=revs_per_block)
+
+
+def waterfall(
+    result: SimulationResult, station: str, axis: str, settle: float | None, fmax: float
+) -> Waterfall:
+    """Cascade of one shaft probe, µm: over speed for a run-up or coast-down, else over time.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    axis : {"x", "y"}
+        Probe direction.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+    fmax : float
+        Highest frequency kept, Hz.
+
+    Returns
+    -------
+    Waterfall
+    """
+    values = rec.lateral_um(result, station, axis, settle)
+    fs = result.sample_rate
+    if rec.speed_varies(result, settle):
+        return waterfall_speed(
+            values, fs, rec.speed_rpm(result, settle), bins=WATERFALL_ROWS, fmax=fmax, unit="µm"
+        )
+    duration = values.size / fs
+    shortest = WATERFALL_MIN_REVS / rec.mean_speed_hz(result, settle)
+    segment = min(max(2.0 * duration / (WATERFALL_ROWS + 1), shortest), duration)
+    return waterfall_time(values, fs, segment, overlap=0.5, fmax=fmax, unit="µm")
+
+
+# -- RMS and contact --------------------------------------------------------------------------
+def detrended_rms(values: ArrayLike) -> float:
+    """RMS about a straight line (a drifting rigid-body mode or a ramp is not vibration).
+
+    Parameters
+    ----------
+    values : array_like
+        Record, any unit.
+
+    Returns
+    -------
+    float
+        RMS, units of ``values``.
+    """
+    return float(np.sqrt(np.mean(detrend(np.asarray(values, dtype=float), type="linear") ** 2)))
+
+
+def housing_vibration(result: SimulationResult, axis: str, settle: float | None) -> BandVibration:
+    """Housing displacement, velocity and acceleration RMS along ``axis`` (SI: m, m/s, m/s²).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run (with housing records).
+    axis : {"x", "y", "z"}
+        Housing translation.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    BandVibration
+        Over the whole band 0 .. fs/2.
+    """
+    metres = rec.housing_record(result, axis, settle)[0] * UM
+    fs = result.sample_rate
+    return rms_displacement_velocity_acceleration(metres, fs, 0.0, fs / 2.0)
+
+
+def contact_stats(result: SimulationResult, settle: float | None) -> ContactStatistics:
+    """Contact statistics of the settled record (events, arcs, peaks, per revolution).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+
+    Returns
+    -------
+    ContactStatistics
+    """
+    force = rec.settled(result, settle)["normal_force"].values
+    return contact_statistics(force, 1.0 / result.sample_rate,
+                              shaft_angle=rec.shaft_angle_rad(result, settle))
