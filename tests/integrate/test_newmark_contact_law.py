@@ -120,6 +120,7 @@ def test_contact_damping_never_pulls_and_friction_regularised():
     assert info[0, 1] == pytest.approx(0.5 * 10.0 * np.tanh(3e-3 / 1e-2))
 
 
+@pytest.mark.nojit
 @pytest.mark.parametrize("kind", ["point", "annular", "arc"])
 def test_jacobian_matches_finite_differences(kind):
     """dg/du and dg/dv of the regularised law (with housing, damping, friction, torsion)."""
@@ -241,6 +242,7 @@ def test_pi_motor_holds_mean_speed_and_hold_spring():
     np.testing.assert_allclose(held.motor_torque, -2e6 * held.probe_x[:, 0], atol=1e-12)
 
 
+@pytest.mark.nojit
 @settings(max_examples=60, deadline=None)
 @given(
     kind=st.sampled_from(["point", "annular", "arc"]),

@@ -18,6 +18,9 @@ from rubsim.integrate import (
 )
 from rubsim.integrate.banded import band_lu, band_lu_rows, bandwidth_permutation, permute
 
+#: The whole module also runs with NUMBA_DISABLE_JIT=1 (kernel coverage, .ci/run).
+pytestmark = pytest.mark.nojit
+
 
 def four_dof_rotor(speed: float):
     """Two rotor stations (x1, y1, x2, y2), anisotropic supports, gyroscopic-like skew C."""

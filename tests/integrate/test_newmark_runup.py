@@ -72,6 +72,7 @@ def exact_reference(profile: SpeedProfile, dt: float, n: int, unb: Unbalance) ->
     return np.array(out)
 
 
+@pytest.mark.nojit
 def test_runup_bins_factorisations_and_convergence():
     """Run-up 0 -> 400 rad/s: factorisations = bins used; result -> exact-matrix reference."""
     dt, n = 2e-4, 3000
@@ -102,6 +103,7 @@ def test_runup_bins_factorisations_and_convergence():
     assert rate < -0.9  # at least first order in the bin width
 
 
+@pytest.mark.nojit
 def test_constant_speed_callable_uses_exact_matrices():
     """Constant speed with matrices_at: one assembly, one factorisation, no residual."""
     res = simulate_newmark(

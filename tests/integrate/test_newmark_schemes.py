@@ -85,6 +85,7 @@ def test_implicit_and_explicit_converge_to_the_same_solution():
     assert max(err_i) < 1e-3
 
 
+@pytest.mark.nojit
 def test_stiff_contact_implicit_stable_explicit_not():
     """Rotor pressed by a static load F onto a stiff point obstacle (k_c = 1e8 N/m on 1 kg,
     omega_c dt = 5) with a small unbalance. In permanent contact with constant slip sign the
@@ -161,6 +162,7 @@ def test_stiff_contact_implicit_stable_explicit_not():
     assert f"step {err.step}" in str(err) and err.dof_name in str(err)
 
 
+@pytest.mark.nojit
 def test_newton_iterations_and_counters():
     """Intermittent rub with a near-zero-slip regularised friction: Newton converges in a few
     iterations, one factorisation at constant speed, contact events counted."""
@@ -195,6 +197,7 @@ def test_newton_iterations_and_counters():
     assert res.contact_events == np.count_nonzero(np.diff(flags) == 1)
 
 
+@pytest.mark.nojit
 def test_divergence_names_step_and_dof():
     """Negative damping grows without bound: SimulationDiverged with the step and DOF name."""
     m = sp.csr_array(np.eye(2))
@@ -233,6 +236,7 @@ def test_time_step_advice():
     assert not coarse.resolved and coarse.period_error > 0.1
 
 
+@pytest.mark.nojit
 def test_non_finite_state_is_caught_without_a_bound():
     """Without a bound, overflow to inf/NaN still stops the run with SimulationDiverged."""
     m = sp.csr_array(np.eye(1))
