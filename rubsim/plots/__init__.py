@@ -1,0 +1,1 @@
+"""Figures: every function draws data from rubsim.results on ``ax=`` and returns the Figure."""

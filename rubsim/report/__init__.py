@@ -1,0 +1,1 @@
+"""The rub report: the symptom table (symptoms), its Markdown and figures (writer)."""

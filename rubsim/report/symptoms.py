@@ -182,8 +182,10 @@ def _harmonic_lines(spec: Spectrum, speed_hz: float, lo: float, hi: float):
 
 
 def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> ModeExcitation:
-    """Is the mode at ``frequency_hz`` excited? Free ringing between the harmonics, or a hump
-    of the harmonics around it (see ``MODE_EXCITED_FACTOR``, ``HARMONIC_HUMP_FACTOR``).
+    """Whether the mode at ``frequency_hz`` is excited.
+
+    Free ringing between the harmonics, or a hump of the harmonics around it (see
+    ``MODE_EXCITED_FACTOR``, ``HARMONIC_HUMP_FACTOR``).
 
     Parameters
     ----------

@@ -253,8 +253,9 @@ def speed_varies(result: SimulationResult, settle: float | None) -> bool:
 
 
 def contact_geometry(result: SimulationResult) -> dict:
-    """Seal geometry saved with the run: ``{"clearance": m, "kind": str, "direction": rad,
-    "centre": (x, y) m, "origin": (x, y) m}``.
+    """Seal geometry saved with the run.
+
+    ``{"clearance": m, "kind": str, "direction": rad, "centre": (x, y) m, "origin": (x, y) m}``.
 
     Parameters
     ----------

@@ -3,8 +3,8 @@
 Works on simulated and measured data alike. Axes follow ``docs/conventions.md`` (x
 horizontal, y vertical up, forward whirl ``x + iy ∝ e^{+iωt}``).
 
-Modules
--------
+The modules:
+
 windows        spectral windows, gains, segmentation
 spectrum       amplitude-correct one-sided spectrum, line pick-up, band RMS
 full_spectrum  two-sided (forward/backward) spectrum of an orbit

@@ -96,8 +96,10 @@ def contact_events(
 
     Returns
     -------
-    starts, stops : ndarray of int
-        Event ``j`` covers samples ``starts[j] <= i < stops[j]``.
+    starts : ndarray of int
+        First sample of each event.
+    stops : ndarray of int
+        One past the last sample: event ``j`` covers ``starts[j] <= i < stops[j]``.
     """
     touching = np.asarray(normal_force, dtype=float) > threshold
     change = np.flatnonzero(np.diff(np.concatenate(([0], touching.astype(np.int8), [0]))))

@@ -57,11 +57,37 @@ class FullSpectrum:
     unit: str = ""
 
     def forward(self, f: float, tol: float | None = None) -> float:
-        """Forward (+f) line amplitude: largest bin within ``tol`` Hz (default 1/T) of f."""
+        """Forward (+f) line amplitude: largest bin within ``tol`` Hz of f.
+
+        Parameters
+        ----------
+        f : float
+            Line frequency, Hz (its sign is ignored).
+        tol : float, optional
+            Search half-width, Hz (default the resolution 1/T).
+
+        Returns
+        -------
+        float
+            Radius of the forward circular component, units of the spectrum.
+        """
         return self._line(abs(f), tol)
 
     def backward(self, f: float, tol: float | None = None) -> float:
-        """Backward (−f) line amplitude: largest bin within ``tol`` Hz (default 1/T) of −f."""
+        """Backward (−f) line amplitude: largest bin within ``tol`` Hz of −f.
+
+        Parameters
+        ----------
+        f : float
+            Line frequency, Hz (its sign is ignored).
+        tol : float, optional
+            Search half-width, Hz (default the resolution 1/T).
+
+        Returns
+        -------
+        float
+            Radius of the backward circular component, units of the spectrum.
+        """
         return self._line(-abs(f), tol)
 
     def _line(self, f: float, tol: float | None) -> float:

@@ -110,8 +110,10 @@ def forward_backward(vector_x: complex, vector_y: complex) -> tuple[complex, com
 
     Returns
     -------
-    forward, backward : complex
-        ``F = (X + iY)/2`` and ``B = (X* + iY*)/2`` with ``x + iy = F e^{ikθ} + B e^{-ikθ}``.
+    forward : complex
+        ``F = (X + iY)/2``, with ``x + iy = F e^{ikθ} + B e^{-ikθ}``.
+    backward : complex
+        ``B = (X* + iY*)/2``.
     """
     cx, cy = complex(vector_x), complex(vector_y)
     return (cx + 1j * cy) / 2.0, (cx.conjugate() + 1j * cy.conjugate()) / 2.0

@@ -63,11 +63,35 @@ class HarmonicVectors:
         return np.degrees(np.angle(self.vectors))
 
     def vector(self, order: float) -> complex:
-        """Complex vector of one fitted order."""
+        """Complex vector of one fitted order.
+
+        Parameters
+        ----------
+        order : float
+            One of the fitted orders.
+
+        Returns
+        -------
+        complex
+            ``A e^{iφ}``, units of the record.
+        """
         return complex(self.vectors[_index_of(self.orders, order)])
 
     def synthesise(self, t: ArrayLike, include_dc: bool = False) -> NDArray[np.float64]:
-        """Sum of the fitted order components at times ``t`` (s, 0 at the first sample)."""
+        """Sum of the fitted order components at times ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s, 0 at the first sample of the fit.
+        include_dc : bool
+            Add the fitted mean.
+
+        Returns
+        -------
+        ndarray
+            The synthesised record, units of the record.
+        """
         theta = TWO_PI * self.speed_hz * np.asarray(t, dtype=float)
         phasors = np.exp(1j * np.outer(theta, self.orders))
         return (phasors @ self.vectors).real + (self.dc if include_dc else 0.0)
@@ -114,7 +138,18 @@ class OrderTrack:
         return np.degrees(np.angle(self.vectors))
 
     def order(self, order: float) -> NDArray[np.complex128]:
-        """Complex vectors of one order over the blocks (for Bode / polar plots)."""
+        """Complex vectors of one order over the blocks (for Bode / polar plots).
+
+        Parameters
+        ----------
+        order : float
+            One of the tracked orders.
+
+        Returns
+        -------
+        ndarray of complex
+            One vector per block, units of the record.
+        """
         return self.vectors[:, _index_of(self.orders, order)]
 
 

@@ -60,7 +60,15 @@ class Spectrum:
 
 @dataclass(frozen=True)
 class Peak:
-    """A spectral line: frequency (Hz) and peak amplitude (units of the spectrum)."""
+    """A spectral line.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency of the line, Hz.
+    amplitude : float
+        Peak amplitude, units of the spectrum.
+    """
 
     frequency_hz: float
     amplitude: float

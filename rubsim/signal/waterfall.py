@@ -52,7 +52,17 @@ class Waterfall:
     segment_length: NDArray[np.int_]
 
     def row_nearest(self, value: float) -> int:
-        """Index of the row whose time (s) or speed (rpm) is closest to ``value``."""
+        """Index of the row whose time (s) or speed (rpm) is closest to ``value``.
+
+        Parameters
+        ----------
+        value : float
+            Time, s, or speed, rpm (as the rows).
+
+        Returns
+        -------
+        int
+        """
         return int(np.nanargmin(np.abs(self.row_values - value)))
 
 
