@@ -149,3 +149,39 @@ def test_json_helper_is_strict():
     assert json.loads(dumps(data)) == clean
     with pytest.raises(ValueError):
         json.dumps({"x": math.nan}, allow_nan=False)  # what the helper protects against
+
+
+SHORTCUTS = {
+    "orbit": lambda p: p.orbit("seal", settle=SETTLE),
+    "waveform": lambda p: p.waveform("torsion", station="seal"),
+    "contact_force": lambda p: p.contact_force(settle=SETTLE),
+    "speed": lambda p: p.speed(),
+    "spectrum": lambda p: p.spectrum("seal", "x", settle=SETTLE),
+    "full_spectrum": lambda p: p.full_spectrum("seal", settle=SETTLE),
+    "waterfall": lambda p: p.waterfall("seal", "x", settle=SETTLE),
+    "housing_spectrum": lambda p: p.housing_spectrum("y", settle=SETTLE),
+    "torsion_spectrum": lambda p: p.torsion_spectrum("seal", settle=SETTLE),
+    "speed_spectrum": lambda p: p.speed_spectrum(settle=SETTLE),
+    "contact_force_spectrum": lambda p: p.contact_force_spectrum(settle=SETTLE),
+    "tracked_bode": lambda p: p.tracked_bode("seal"),
+    "peak_force": lambda p: p.peak_force(settle=SETTLE),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SHORTCUTS))
+def test_every_run_shortcut_draws(name):
+    fig = SHORTCUTS[name](RUB.plot)
+    assert isinstance(fig, Figure) and any(ax.lines or ax.collections for ax in fig.axes)
+
+
+def test_linear_result_shortcuts(two_disk):
+    from rubsim.analysis.campbell import campbell
+    from rubsim.analysis.modal import modal
+    from rubsim.analysis.unbalance import unbalance_response
+
+    speeds = np.linspace(800.0, 1200.0, 5) * RPM
+    assert isinstance(campbell(two_disk, speeds, n_modes=4).plot(), Figure)
+    response = unbalance_response(two_disk, speeds)
+    assert len(response.plot("seal").axes) == 2
+    assert isinstance(response.plot.polar("seal"), Figure)
+    assert isinstance(modal(two_disk, 1000 * RPM, n_modes=4).plot(0, two_disk), Figure)
