@@ -40,6 +40,7 @@ from rubsim.cli_common import (
     path_value,
     print_json,
 )
+from rubsim.units import UM
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
@@ -370,7 +371,7 @@ def simulate(
         options = RunOptions(
             duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
             contact_scheme=contact, motor=motor, initial=initial, settle=settle,
-            clearance=None if clearance is None else clearance * 1e-6, friction=friction,
+            clearance=None if clearance is None else clearance * UM, friction=friction,
             contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
             record_every=record_every, record=parse_groups(record),
             allow_speed_change=allow_speed_change, static_state=static_state,
@@ -404,7 +405,7 @@ def simulate(
     attrs = result.dataset.attrs
     summary["static_state"] = attrs.get("static_state", "film_equilibrium")
     if "seal_static_interference_m" in attrs:  # positive: the seal touches at rest
-        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] * 1e6
+        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] / UM
     if summary_json:
         print_json(summary)
     else:

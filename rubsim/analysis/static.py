@@ -27,7 +27,7 @@ import scipy.sparse.linalg as spla
 from rubsim.assembly import assemble, gravity_vector
 from rubsim.elements.rotor import assemble_rotor
 from rubsim.model.rig import STATIC_STATES, Rig
-from rubsim.units import RPM
+from rubsim.units import RPM, UM
 
 
 def rotor_weight_vector(rig: Rig) -> np.ndarray:
@@ -408,7 +408,7 @@ class SealInterference:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data in the CLI's units: rpm, µm, deg, N."""
-        um = lambda v: [float(c) * 1e6 for c in v]
+        um = lambda v: [float(c) / UM for c in v]
         return {
             "speed_rpm": self.speed / RPM,
             "static_state": self.static_state,
@@ -417,8 +417,8 @@ class SealInterference:
             "bearing_line_um": um(self.bearing_line),
             "seal_centre_um": um(self.seal_centre),
             "direction_deg": float(np.degrees(self.direction)),
-            "clearance_um": self.clearance * 1e6,
-            "interference_um": self.interference * 1e6,
+            "clearance_um": self.clearance / UM,
+            "interference_um": self.interference / UM,
             "in_contact": self.in_contact,
             "normal_force_N": self.normal_force,
         }

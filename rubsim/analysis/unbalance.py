@@ -43,7 +43,7 @@ from rubsim.analysis.static import StaticResult
 from rubsim.assembly import assemble
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
-from rubsim.units import RPM
+from rubsim.units import RPM, UM, peak_to_pk_pk, si_to_micro
 
 _TRANSLATIONS = ("x", "y", "z")
 
@@ -142,8 +142,8 @@ class UnbalanceResponse:
         measure : {"0-pk", "pk-pk"}
             Zero-to-peak ``|X|`` or peak-to-peak ``2 |X|``.
         """
-        scale = {"0-pk": 1e6, "pk-pk": 2e6}[measure]
-        return scale * np.abs(self.complex_amplitude(node, direction))
+        peak = np.abs(self.complex_amplitude(node, direction)) / UM  # µm or µrad
+        return {"0-pk": peak, "pk-pk": peak_to_pk_pk(peak)}[measure]
 
     def phase(self, node: int | str, direction: str = "x") -> np.ndarray:
         """Phase lag ``-arg(X)`` in [0, 360) deg (module docstring: the convention)."""
@@ -222,7 +222,7 @@ class UnbalanceResponse:
     def _scaled(self) -> tuple[list[str], list[str], np.ndarray]:
         names = [self.dofs.names()[g] for g in self.dof_index]
         units = [_unit(n) for n in names]
-        return names, units, 1e6 * np.abs(self.response)
+        return names, units, si_to_micro(np.abs(self.response))
 
     @property
     def plot(self):

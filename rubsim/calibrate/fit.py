@@ -69,7 +69,7 @@ from rubsim.model.rig import Rig
 __all__ = ["ResponseCalibration", "RunPlan", "calibrate_response", "evaluate_targets",
            "read_rig_table"]
 
-from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
+from rubsim.units import RPM, si_to_micro  # RPM: one rpm in rad/s (rad_s = rpm * RPM)
 
 #: Residual (in ln units, e^5 ~ 150x off) given to a target whose run diverged.
 DIVERGED_PENALTY = 5.0
@@ -295,7 +295,7 @@ def _display(t: ResponseTarget | Target, value: float) -> str:
     if t.kind == "rms":
         head = t.probe.split(".")[0]
         rotation = head == "torsion" or t.probe.split(".")[-1] in ("rx", "ry", "rz")
-        return f"{value * 1e6:.4g} {'µrad' if rotation else 'µm'}"
+        return f"{si_to_micro(value):.4g} {'µrad' if rotation else 'µm'}"
     if t.kind == "settling_time":
         return f"{value:.3g} s"
     return f"{value:.4g}"

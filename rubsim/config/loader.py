@@ -26,7 +26,7 @@ from rubsim.model.components import (
     ShaftElement,
 )
 from rubsim.model.rig import BearingSupport, Contact, Damping, Rig, Unbalance
-from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
+from rubsim.units import RPM, UM  # RPM: one rpm in rad/s (rad_s = rpm * RPM)
 
 #: Largest rig file read, bytes: a rig file is a page of text; a multi-megabyte one is a
 #: mistake (or an attack) and TOML parsing of it would be slow.
@@ -245,12 +245,12 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
         )
     if c.clearance <= 0:
         what = (
-            f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "
+            f"interferes with the rotor by {abs(c.clearance) / UM:.4g} µm at rest "
             "(contact from t = 0)" if c.clearance < 0 else
             "touches the rotor at rest with no force (interference 0 µm)"
         )
         warnings.warn(
-            f"contact.clearance = {c.clearance * 1e6:.4g} µm is a preload: with the seal "
+            f"contact.clearance = {c.clearance / UM:.4g} µm is a preload: with the seal "
             f"centred on the rotor (reference 'static', offset 0) it {what}",
             PreloadWarning,
             stacklevel=4,

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from rubsim.signal.angle_domain import TWO_PI, resample_on_angle
+from rubsim.units import hz_to_rpm
 
 DEFAULT_ORDERS = (0.5, 1.0, 2.0, 3.0)
 
@@ -335,7 +336,7 @@ def order_track(
         orders=_check_orders(orders),
         vectors=vectors,
         dc=dc,
-        speed_rpm=60.0 * revs_per_block / duration,
+        speed_rpm=hz_to_rpm(revs_per_block / duration),
         time_s=res.time_s[edges[:-1] + per_block // 2],
         start_angle_rad=start,
         revs_per_block=int(revs_per_block),

@@ -25,7 +25,7 @@ import numpy as np
 from rubsim.atomic import write_text_atomic
 from rubsim.study import findings as fnd
 from rubsim.study import reference as ref
-from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
+from rubsim.units import RPM, rpm_to_hz  # RPM: one rpm in rad/s (rad_s = rpm * RPM)
 
 #: Modes computed to find the first three torsional ones among the lateral and housing modes.
 TORSION_SEARCH_MODES = 60
@@ -286,7 +286,7 @@ def campbell_analysis(rig, speeds_rpm) -> dict:
     top = max(speeds_rpm)
     bode_rpm = np.linspace(300.0, max(2000.0, 1.33 * top), 171)
     response = unbalance_response(rig, bode_rpm * RPM)
-    f_top = CAMPBELL_TOP_ORDER * top / 60.0
+    f_top = CAMPBELL_TOP_ORDER * rpm_to_hz(top)
     camp_rpm = np.linspace(300.0, max(2000.0, 1.33 * top), CAMPBELL_POINTS)
     n_modes = _campbell_modes(rig, camp_rpm, f_top)
     camp = campbell(rig, camp_rpm * RPM, n_modes=n_modes)
