@@ -1,4 +1,4 @@
-"""rubsim: rotor-to-stator rub simulation and diagnostics.
+"""Rotor-to-stator rub simulation and diagnostics (rubsim).
 
 Axis convention (see ``docs/conventions.md``): z along the shaft from the drive end, x
 horizontal, y vertical upwards, spin about +z.

@@ -1,0 +1,1 @@
+"""Linear analyses of a rig: static state, modes, Campbell diagram, unbalance response."""

@@ -110,7 +110,17 @@ class CampbellResult:
         return _frequency_props(self.eigenvalues)["log_decrement"]
 
     def mode_kind(self, mode: int) -> str:
-        """The most frequent kind of a tracked mode over the speed range."""
+        """The most frequent kind of a tracked mode over the speed range.
+
+        Parameters
+        ----------
+        mode : int
+            Tracked mode (column).
+
+        Returns
+        -------
+        str
+        """
         return Counter(self.kind[:, mode]).most_common(1)[0][0]
 
     def critical_speeds(

@@ -231,7 +231,17 @@ def energy_fractions(M: sp.sparray, dofs: DofMap, Q: np.ndarray) -> np.ndarray:
 def whirl_ratio(dofs: DofMap, Q: np.ndarray) -> np.ndarray:
     """``(F - B) / (F + B)`` per mode, F and B the summed forward and backward components.
 
-    +1 is pure forward whirl, -1 pure backward, 0 a straight-line (planar) orbit.
+    Parameters
+    ----------
+    dofs : DofMap
+        The DOF layout of the shapes.
+    Q : numpy.ndarray, complex, shape (n_dof, n_modes)
+        Displacement shapes, one column per mode.
+
+    Returns
+    -------
+    numpy.ndarray
+        +1 is pure forward whirl, -1 pure backward, 0 a straight-line (planar) orbit.
     """
     fwd, bwd = _circular(dofs, Q)
     f, b = np.abs(fwd).sum(axis=0), np.abs(bwd).sum(axis=0)
@@ -327,9 +337,31 @@ def solve_modes(
 ) -> ModeSet:
     """The ``n_modes`` lowest modes (omega_d >= 0) of assembled matrices.
 
-    Parameters are those of :func:`modal`; ``v0`` (length ``2 n_dof``) seeds ARPACK.
     Asks ARPACK for ``2 n_modes + 6`` eigenvalues and doubles that until enough modes with
     omega_d >= 0 are found.
+
+    Parameters
+    ----------
+    system : SystemMatrices
+        Assembled matrices at one speed.
+    n_modes : int
+        Modes wanted.
+    sigma : float
+        Shift of the shift-invert solve, rad/s (as :func:`modal`).
+    v0 : numpy.ndarray, optional
+        Starting vector of ARPACK, length ``2 n_dof``.
+    rigid_tol : float
+        Eigenvalues below this magnitude, rad/s, are rigid-body modes (as :func:`modal`).
+    include_overdamped : bool
+        Keep real (overdamped) eigenvalues (as :func:`modal`).
+    circular_ratio : float
+        Whirl ratio above which an orbit counts as circular (as :func:`modal`).
+    tol : float
+        ARPACK's relative tolerance.
+
+    Returns
+    -------
+    ModeSet
     """
     n, dofs = system.M.shape[0], system.dofs
     k = 2 * n_modes + 6
@@ -443,7 +475,17 @@ class ModalResult:
         return _frequency_props(self.eigenvalues)["log_decrement"]
 
     def select(self, kind: str) -> np.ndarray:
-        """Indices of the modes of one kind (e.g. ``"lateral"``)."""
+        """Indices of the modes of one kind.
+
+        Parameters
+        ----------
+        kind : str
+            E.g. ``"lateral"``, ``"torsional"``.
+
+        Returns
+        -------
+        numpy.ndarray of int
+        """
         return np.flatnonzero(np.asarray(self.kind) == kind)
 
     @property
@@ -454,7 +496,17 @@ class ModalResult:
         return ModalPlots(self)
 
     def to_dict(self, shapes: bool = False) -> dict:
-        """JSON-ready summary: speed in rpm, frequencies in Hz; shapes as [re, im] if asked."""
+        """JSON-ready summary: speed in rpm, frequencies in Hz.
+
+        Parameters
+        ----------
+        shapes : bool
+            Add the mode shapes, as [re, im] pairs.
+
+        Returns
+        -------
+        dict
+        """
         props = _frequency_props(self.eigenvalues)
         modes = []
         for j in range(self.n_modes):

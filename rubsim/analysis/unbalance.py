@@ -1,10 +1,8 @@
 """Steady-state synchronous (1X) response to unbalance.
 
-Complex convention
-------------------
-A quantity at the spin speed Omega is ``x(t) = Re(X e^{i Omega t})``. An unbalance ``me`` at
-angle ``phi`` (from +x towards +y at t = 0) turning with the rotor exerts the force
-``me Omega^2 (cos(Omega t + phi), sin(Omega t + phi))``. Since
+Complex convention: a quantity at the spin speed Omega is ``x(t) = Re(X e^{i Omega t})``. An
+unbalance ``me`` at angle ``phi`` (from +x towards +y at t = 0) turning with the rotor exerts
+the force ``me Omega^2 (cos(Omega t + phi), sin(Omega t + phi))``. Since
 ``cos(Omega t + phi) = Re(e^{i phi} e^{i Omega t})`` and
 ``sin(Omega t + phi) = Re(-i e^{i phi} e^{i Omega t})``::
 
@@ -14,12 +12,10 @@ and ``M q'' + C q' + K q = Re(F e^{i Omega t})`` has the steady solution ``Re(X 
 with ``(K(Omega) - Omega^2 M + i Omega C(Omega)) X = F`` (Friswell et al. 2010, §3.7 and
 §6.2). One sparse LU (``splu``) is made per speed.
 
-Phase convention
-----------------
-``phase`` is the lag ``-arg(X)`` in degrees, in [0, 360): the angle the rotor turns from t = 0
-(the instant the unbalance of phase 0 points along +x, the keyphasor reference) until the
-probe signal reaches its positive peak, since ``x(t) = |X| cos(Omega t - lag)``. For a
-Jeffcott rotor the x lag rises from 0 through 90 deg at the critical speed towards 180 deg;
+Phase convention: ``phase`` is the lag ``-arg(X)`` in degrees, in [0, 360): the angle the
+rotor turns from t = 0 (the instant the unbalance of phase 0 points along +x, the keyphasor
+reference) until the probe signal reaches its positive peak, since
+``x(t) = |X| cos(Omega t - lag)``. For a Jeffcott rotor the x lag rises from 0 through 90 deg at the critical speed towards 180 deg;
 the y probe, 90 deg further round in the spin direction, lags 90 deg more.
 
 References
@@ -146,7 +142,20 @@ class UnbalanceResponse:
         return {"0-pk": peak, "pk-pk": peak_to_pk_pk(peak)}[measure]
 
     def phase(self, node: int | str, direction: str = "x") -> np.ndarray:
-        """Phase lag ``-arg(X)`` in [0, 360) deg (module docstring: the convention)."""
+        """Phase lag ``-arg(X)`` in [0, 360) deg (module docstring: the convention).
+
+        Parameters
+        ----------
+        node : int or str
+            0-based rotor node or station label.
+        direction : str
+            ``"x"`` (horizontal), ``"y"`` (vertical) or a rotation.
+
+        Returns
+        -------
+        numpy.ndarray
+            One phase lag per speed, deg.
+        """
         return np.mod(-np.degrees(np.angle(self.complex_amplitude(node, direction))), 360.0)
 
     def peak_speeds(self, node: int | str, prominence: float = 0.05) -> dict[str, list[float]]:
@@ -157,9 +166,10 @@ class UnbalanceResponse:
         Parameters
         ----------
         node : int or str
+            0-based rotor node or station label.
         prominence : float
-            Minimum peak prominence as a fraction of the largest amplitude. A maximum at either
-        end of the speed range is not a peak.
+            Minimum peak prominence as a fraction of the largest amplitude (a maximum at
+            either end of the speed range is not a peak).
 
         Returns
         -------
@@ -204,8 +214,10 @@ class UnbalanceResponse:
 
         Returns
         -------
-        q, v : numpy.ndarray, shape (n_dof,)
-            m (rad) and m/s (rad/s).
+        q : numpy.ndarray, shape (n_dof,)
+            Displacement, m (rad).
+        v : numpy.ndarray, shape (n_dof,)
+            Velocity, m/s (rad/s).
         """
         if self.dof_index.size != self.dofs.size:
             raise ValueError("harmonic_state needs a response stored at every DOF")

@@ -102,7 +102,19 @@ class RunPlan:
     motor: str = "balance"
 
     def options(self, speed_rpm: float, rub: bool):
-        """The :class:`rubsim.simulation.options.RunOptions` of one run."""
+        """The :class:`rubsim.simulation.options.RunOptions` of one run.
+
+        Parameters
+        ----------
+        speed_rpm : float
+            Constant speed, rpm.
+        rub : bool
+            With the contact (False: the baseline).
+
+        Returns
+        -------
+        RunOptions
+        """
         from rubsim.simulation.options import RunOptions
 
         try:
@@ -115,6 +127,16 @@ class RunPlan:
 
 def read_rig_table(source: str | Path) -> dict:
     """The raw table of a built-in rig (by name) or a rig file (by path), for calibration.
+
+    Parameters
+    ----------
+    source : str or Path
+        A built-in rig's name or a rig file.
+
+    Returns
+    -------
+    dict
+        The TOML table as read, before validation.
 
     Raises
     ------

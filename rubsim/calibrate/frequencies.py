@@ -18,12 +18,11 @@ entry, ``"housing.inertia.3"`` the third housing inertia. Values are SI; a field
 a unit (``"50 mm"``) is read through the schema, and a calibrated value is written back as a
 plain SI number.
 
-Natural frequencies
--------------------
-The linear model ``M q'' + C(Omega) q' + K(Omega) q = 0`` (``docs/conventions.md``) separates
-into three uncoupled blocks when there is no contact: rotor torsion (``rz``), rotor bending
-with the pedestals (``x, y, rx, ry`` and pedestal ``x, y``), and the seal-ring housing. The
-block structure is checked on the assembled matrices, then
+Natural frequencies: the linear model ``M q'' + C(Omega) q' + K(Omega) q = 0``
+(``docs/conventions.md``) separates into three uncoupled blocks when there is no contact:
+rotor torsion (``rz``), rotor bending with the pedestals (``x, y, rx, ry`` and pedestal
+``x, y``), and the seal-ring housing. The block structure is checked on the assembled
+matrices, then
 
 * ``"torsional"``: undamped natural frequencies of the torsion block (generalised symmetric
   eigenproblem), the rigid-body rotation removed; the rotor has no torsional damping in the

@@ -36,9 +36,10 @@ import numpy as np
 
 from rubsim.calibrate.frequencies import CalibrationError
 from rubsim.dofs import HOUSING_DOF
-from rubsim.signal.contact_stats import contact_statistics
+from rubsim.results import derived
+from rubsim.results.derived import per_revolution_peaks
 from rubsim.simulation.results import SimulationResult
-from rubsim.study.findings import per_revolution_peaks, settling
+from rubsim.study.findings import settling
 
 __all__ = [
     "RESPONSE_KINDS",
@@ -171,34 +172,93 @@ def probe_record(result: SimulationResult, probe: str, settle: float) -> np.ndar
 
 
 def probe_rms(result: SimulationResult, probe: str, settle: float) -> float:
-    """RMS about the mean of a probe's settled record, SI (see :func:`probe_record`)."""
+    """RMS about the mean of a probe's settled record, SI (see :func:`probe_record`).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    probe : str
+        As :func:`probe_record`.
+    settle : float
+        Seconds skipped at the start.
+
+    Returns
+    -------
+    float
+    """
     return float(np.std(probe_record(result, probe, settle)))
 
 
 def contacts_per_arc(result: SimulationResult, settle: float) -> float:
-    """Mean contact events per rubbing arc of the settled record; 0 without contact."""
-    ds = result.after(settle)
-    dt = float(result.time[1] - result.time[0])
-    stats = contact_statistics(ds["normal_force"].values, dt,
-                               shaft_angle=ds["shaft_angle"].values)
+    """Mean contact events per rubbing arc of the settled record; 0 without contact.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float
+        Seconds skipped at the start.
+
+    Returns
+    -------
+    float
+    """
+    stats = derived.contact_stats(result, settle)
     return float(stats.contacts_per_arc) if stats.n_arcs else 0.0
 
 
 def peak_normal_force(result: SimulationResult, settle: float) -> float:
-    """Largest normal contact force of the settled record, N."""
+    """Largest normal contact force of the settled record, N.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float
+        Seconds skipped at the start.
+
+    Returns
+    -------
+    float
+    """
     return float(result.after(settle)["normal_force"].max())
 
 
 def orbit_size(result: SimulationResult, station: str, settle: float) -> float:
-    """Larger of the x and y peak-to-peak displacements at a station, m."""
+    """Larger of the x and y peak-to-peak displacements at a station, m.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    settle : float
+        Seconds skipped at the start.
+
+    Returns
+    -------
+    float
+    """
     _station(result, station, station)
     ds = result.after(settle)["rotor_displacement"].sel(station=station)
     return float(max(np.ptp(ds.sel(axis=a).values) for a in ("x", "y")))
 
 
 def settling_time(result: SimulationResult) -> float:
-    """When the per-revolution peak force settles, s, by the study's rule
-    (:func:`rubsim.study.findings.settling`); ``nan`` when it does not settle within the run
-    or there is no contact."""
+    """When the per-revolution peak force settles, s, by the study's rule.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+
+    Returns
+    -------
+    float
+        :func:`rubsim.study.findings.settling`'s time; ``nan`` when it does not settle
+        within the run or there is no contact.
+    """
     t = settling(result).time_s
     return math.nan if t is None else float(t)

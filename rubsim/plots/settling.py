@@ -1,7 +1,7 @@
 """The per-revolution peak normal force over a whole run: the evidence of a settling claim.
 
 Each complete revolution's largest normal force is one point (the partial last revolution is
-left out, as :func:`rubsim.study.findings.per_revolution_peaks` does); the quasi-steady band
+left out, :func:`rubsim.results.derived.per_revolution_peaks`); the quasi-steady band
 and the settling time of :func:`rubsim.study.findings.settling` are drawn on it, together
 with the statistics window, so the verdict in the report can be checked by eye.
 """
@@ -12,6 +12,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from rubsim.plots.figures import RUN_COLOUR, figure_axes
+from rubsim.results.derived import per_revolution_peaks
 from rubsim.simulation.results import SimulationResult
 
 
@@ -35,7 +36,7 @@ def plot_peak_force(
     """
     from rubsim.study import findings as fnd
 
-    t, peaks = fnd.per_revolution_peaks(result)
+    t, peaks = per_revolution_peaks(result)
     s = fnd.settling(result)
     fig, ax = figure_axes(ax)
     if settle is not None:

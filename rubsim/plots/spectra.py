@@ -312,7 +312,8 @@ def _mark_speed_orders(ax: Axes, wf: Waterfall) -> None:
     """Order lines f = k × rpm / 60 across a cascade over speed, labelled at the top row."""
     rpm = wf.row_values[np.isfinite(wf.row_values)]
     for order in MARKED_ORDERS:
-        ax.plot(order * rpm / SECONDS_PER_MINUTE, rpm, ls=":", lw=0.8, color=ORDER_COLOUR, zorder=10**4)
+        ax.plot(order * rpm / SECONDS_PER_MINUTE, rpm, ls=":", lw=0.8, color=ORDER_COLOUR,
+                zorder=10**4)
         ax.text(
             order * rpm[-1] / SECONDS_PER_MINUTE,
             rpm[-1],

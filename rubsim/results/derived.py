@@ -495,6 +495,33 @@ def housing_vibration(result: SimulationResult, axis: str, settle: float | None)
     return rms_displacement_velocity_acceleration(metres, fs, 0.0, fs / 2.0)
 
 
+def per_revolution_peaks(result: SimulationResult) -> tuple[NDArray, NDArray]:
+    """Largest normal force in each complete revolution of the whole run, and its start time.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+
+    Returns
+    -------
+    start_s : ndarray
+        Start time of each complete revolution, s.
+    peak_n : ndarray
+        Its largest normal force, N. A partial last revolution is dropped: its peak may not
+        have come yet.
+    """
+    theta = np.unwrap(result.dataset["shaft_angle"].values)
+    rev = np.floor((theta - theta[0]) / TWO_PI).astype(int)
+    complete = int(np.floor((theta[-1] - theta[0]) / TWO_PI + 1e-9))
+    keep = rev < complete
+    if complete < 1:
+        return np.empty(0), np.empty(0)
+    rev, force, t = rev[keep], result.dataset["normal_force"].values[keep], result.time[keep]
+    starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
+    return t[starts], np.maximum.reduceat(force, starts)
+
+
 def contact_stats(result: SimulationResult, settle: float | None) -> ContactStatistics:
     """Contact statistics of the settled record (events, arcs, peaks, per revolution).
 

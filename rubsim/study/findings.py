@@ -18,6 +18,7 @@ import numpy as np
 from rubsim.report import symptoms as sym
 from rubsim.results import derived
 from rubsim.results import records as rec
+from rubsim.results.derived import per_revolution_peaks
 from rubsim.simulation.results import SimulationResult
 
 #: The paper's "2 to 4 contacts per rubbing arc", allowing half a contact either side.
@@ -206,22 +207,6 @@ def check_continuous(rub, speed_rpm, settle, scheme: str = "implicit") -> Findin
 
 
 # -- settling ---------------------------------------------------------------------------------
-def per_revolution_peaks(result: SimulationResult) -> tuple[np.ndarray, np.ndarray]:
-    """Largest normal force in each *complete* revolution of the whole run, and its start time.
-
-    A partial last revolution is dropped: its peak may not have come yet.
-    """
-    theta = np.unwrap(result.dataset["shaft_angle"].values)
-    rev = np.floor((theta - theta[0]) / (2 * np.pi)).astype(int)
-    complete = int(np.floor((theta[-1] - theta[0]) / (2 * np.pi) + 1e-9))
-    keep = rev < complete
-    if complete < 1:
-        return np.empty(0), np.empty(0)
-    rev, force, t = rev[keep], result.dataset["normal_force"].values[keep], result.time[keep]
-    starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
-    return t[starts], np.maximum.reduceat(force, starts)
-
-
 @dataclass(frozen=True)
 class Settling:
     """When the per-revolution peak normal force settles into its quasi-steady band.
