@@ -15,8 +15,9 @@ with ``(K(Omega) - Omega^2 M + i Omega C(Omega)) X = F`` (Friswell et al. 2010, 
 Phase convention: ``phase`` is the lag ``-arg(X)`` in degrees, in [0, 360): the angle the
 rotor turns from t = 0 (the instant the unbalance of phase 0 points along +x, the keyphasor
 reference) until the probe signal reaches its positive peak, since
-``x(t) = |X| cos(Omega t - lag)``. For a Jeffcott rotor the x lag rises from 0 through 90 deg at the critical speed towards 180 deg;
-the y probe, 90 deg further round in the spin direction, lags 90 deg more.
+``x(t) = |X| cos(Omega t - lag)``. For a Jeffcott rotor the x lag rises from 0 through 90 deg
+at the critical speed towards 180 deg; the y probe, 90 deg further round in the spin
+direction, lags 90 deg more.
 
 References
 ----------
