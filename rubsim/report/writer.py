@@ -11,7 +11,6 @@ housing and torsional spectra).
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
@@ -20,7 +19,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from rubsim.atomic import atomic_dir, check_output_dir, write_text_atomic
-from rubsim.jsonable import to_jsonable
+from rubsim.jsonable import dumps, to_jsonable
 from rubsim.plots import spectra, time_domain, transient
 from rubsim.plots.figures import save_figure
 from rubsim.report import symptoms as sym
@@ -284,7 +283,7 @@ def _cell(v) -> str:
     if isinstance(v, list | tuple):
         return md_text(", ".join(str(x) for x in v))
     if isinstance(v, dict):
-        return md_text(json.dumps(v, ensure_ascii=False))
+        return md_text(dumps(v))
     return "—" if v is None else md_text(v)
 
 
@@ -387,7 +386,7 @@ def write_report(
         lines += ["", "## Figures"] + _figure_section(figures)
         _write_text(
             out / "symptoms.json",
-            json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
+            dumps(data, indent=2) + "\n",
         )
         _write_text(out / "report.md", "\n".join(lines) + "\n")
     return Path(out_dir) / "report.md"
