@@ -7,8 +7,6 @@ them (an identifiable problem has a unique least-squares minimum with zero resid
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -22,8 +20,7 @@ from rubsim.calibrate import (
     set_path,
 )
 from rubsim.config.loader import build_rig, parse_rig
-
-RPM = 2 * math.pi / 60
+from rubsim.units import RPM
 
 
 def torsion_rig(ip1: float = 0.05, ip3: float = 0.02) -> dict:

@@ -8,8 +8,7 @@ from test_modal_friswell import TORSION, book_rig
 from test_unbalance_jeffcott import MASS, jeffcott_rig, jeffcott_stiffness
 
 from rubsim.analysis.campbell import campbell, mac_matrix
-
-RPM = np.pi / 30
+from rubsim.units import RPM
 
 
 @pytest.fixture(scope="module")

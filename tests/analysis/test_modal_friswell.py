@@ -8,8 +8,7 @@ import pytest
 from rubsim.analysis.modal import modal
 from rubsim.config.loader import load_rig
 from rubsim.elements.disk import disk_inertia_from_geometry
-
-RPM = np.pi / 30
+from rubsim.units import RPM
 
 # Friswell, Penny, Garvey & Lees, "Dynamics of Rotating Machines" (CUP 2010), Example 5.9.1,
 # six Timoshenko elements, natural frequencies in rad/s (reproduced by ROSS's example notebook).

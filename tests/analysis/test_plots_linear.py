@@ -14,9 +14,9 @@ from rubsim.analysis.campbell import campbell
 from rubsim.analysis.modal import modal
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.plots.linear import plot_bode, plot_campbell, plot_mode_shape, plot_polar
+from rubsim.units import RPM
 
 matplotlib.use("Agg")
-RPM = np.pi / 30
 
 
 @pytest.fixture(scope="module")

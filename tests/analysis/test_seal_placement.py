@@ -25,11 +25,11 @@ from rubsim.elements.bearings import ConstantBearing, ShortJournalBearing
 from rubsim.elements.shaft import section_properties
 from rubsim.model.components import Housing, Material, ShaftElement
 from rubsim.model.rig import BearingSupport, Contact, Rig
+from rubsim.units import RPM
 
 STEEL = Material("steel", E=211e9, G=81.2e9, rho=7810.0)
 L, D, N_EL, G = 1.0, 0.04, 10, 9.81
 SEAL = 5  # mid-span node
-RPM = np.pi / 30.0
 
 
 def _housing() -> Housing:

@@ -22,12 +22,12 @@ from hypothesis import strategies as st
 
 from rubsim.analysis.static import static_deflection
 from rubsim.config.loader import RigFileError, rig_from_data
+from rubsim.units import RPM
 
 BUILTIN = ("friswell_5_9_1", "two_disk", "modarot")
 TEXT = {name: resources.files("rubsim.rigs").joinpath(f"{name}.toml").read_text()
         for name in BUILTIN}
 DATA = {name: tomllib.loads(text) for name, text in TEXT.items()}
-RPM = 2 * math.pi / 60
 
 
 def _deep(depth: int = 5000) -> list:

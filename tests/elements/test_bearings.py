@@ -26,8 +26,7 @@ from rubsim.elements.bearings import (
     short_bearing_dimensionless_coefficients,
     short_bearing_eccentricity,
 )
-
-RPM = 2.0 * math.pi / 60.0
+from rubsim.units import RPM
 
 # Friswell et al. (2010), Example 5.5.1.
 EX = {"diameter": 0.1, "length": 0.03, "radial_clearance": 1e-4, "viscosity": 0.1, "load": 525.0}

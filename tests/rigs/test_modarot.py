@@ -20,8 +20,8 @@ import pytest
 from rubsim.analysis.static import support_reactions
 from rubsim.calibrate import mode_frequencies
 from rubsim.config.loader import build_rig, load_rig, parse_rig
+from rubsim.units import RPM
 
-RPM = 2 * math.pi / 60
 TORSIONAL_HZ = (132.48, 545.64, 1180.63)
 HOUSING_HZ = (25.41, 43.01, 51.41, 70.73, 70.73, 74.22)
 
