@@ -29,6 +29,7 @@ import numpy as np
 import xarray as xr
 
 from rubsim.atomic import atomic_path
+from rubsim.units import RPM, UM, URAD
 
 #: Files up to this size (~10 s of MODAROT at default settings) are read into memory on load;
 #: larger ones are read lazily, one variable at a time, so memory does not grow with them.
@@ -240,23 +241,23 @@ class SimulationResult:
         if "rotor_displacement" in ds:
             rd = ds["rotor_displacement"]
             out["orbit_pp_um"] = {
-                st: {ax: _ptp(rd.sel(station=st, axis=ax), i0) * 1e6 for ax in ("x", "y")}
+                st: {ax: _ptp(rd.sel(station=st, axis=ax), i0) / UM for ax in ("x", "y")}
                 for st in self.all_stations
             }
         if "housing" in ds:
             h = ds["housing"]
             out["housing_rms_um"] = {
-                ax: _std(h.sel(housing_dof=ax), i0) * 1e6 for ax in ("x", "y")
+                ax: _std(h.sel(housing_dof=ax), i0) / UM for ax in ("x", "y")
             }
         contact_station = self.dataset.attrs.get("contact_station")
         if contact_station and "torsion" in ds:
-            out["torsional_rms_urad"] = _std(ds["torsion"].sel(station=contact_station), i0) * 1e6
+            out["torsional_rms_urad"] = _std(ds["torsion"].sel(station=contact_station), i0) / URAD
         if "drive_speed" in ds:
             total, n = 0.0, 0
             for b in _blocks(ds["drive_speed"], i0):
                 total, n = total + float(np.sum(b, dtype=np.float64)), n + b.size
-            out["speed_mean_rpm"] = total / n * 60 / (2 * np.pi)
-            out["speed_ripple_rpm"] = _ptp(ds["drive_speed"], i0) * 60 / (2 * np.pi)
+            out["speed_mean_rpm"] = total / n / RPM
+            out["speed_ripple_rpm"] = _ptp(ds["drive_speed"], i0) / RPM
         dt = float(t[1] - t[0])
         out["duration_s"] = float(self.time[-1] - self.time[0] + dt)
         return out
