@@ -1,0 +1,340 @@
+"""Run a sweep on dask.distributed: every point checked, the numba cache warmed, points fanned
+out, each written to the Zarr store as it finishes.
+
+- **Cluster**: an existing :class:`distributed.Client`, a scheduler address
+  (``tcp://host:port``), or a :class:`distributed.LocalCluster` of ``workers`` processes
+  (default: the cores this process may use), one thread each.
+- **Numba cache**: one short run of the first point in this process before the fan-out
+  compiles the kernels into the on-disk cache, which local workers then load (on an existing
+  cluster every worker also runs it once, loading or building its machine's cache).
+- **Failures**: a point that fails (a diverged run, a refused rig) is recorded with its error
+  and the sweep goes on; a point whose worker dies is run once more on another worker
+  (``allowed-failures = 1`` on a local cluster; an existing cluster keeps its own setting)
+  and recorded as failed if that dies too.
+- **Resume**: points already in the store (done or failed) are not run again
+  (``retry_failed`` re-runs the failed ones).
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import os
+import tempfile
+import time
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rubsim.errors import InputError
+from rubsim.sweep import params as P
+from rubsim.sweep import store
+
+#: Poincaré samples kept per point by default (the last revolutions of the window).
+DEFAULT_REVOLUTIONS = 64
+
+
+@dataclass
+class SweepPlan:
+    """A checked sweep: the base rig table, the axes, the points and how each runs."""
+
+    table: dict
+    rig_name: str
+    axes: list[P.Axis]
+    points: np.ndarray
+    run: P.RunPlan
+    design: str
+    seed: int
+    revolutions: int
+
+    @property
+    def size(self) -> int:
+        """Number of points."""
+        return len(self.points)
+
+    def spec(self, stations: list[str]) -> dict:
+        """The definition a resumed sweep must match (stored in the Zarr attributes)."""
+        return {
+            "rig": self.rig_name,
+            "rig_table_hash": store.spec_hash(self.table),
+            "axes": [{"name": a.name, "unit": a.unit, "values": list(a.values)}
+                     for a in self.axes],
+            "design": self.design,
+            "samples": self.size,
+            "seed": self.seed,
+            "run": asdict(self.run),
+            "revolutions": self.revolutions,
+            "stations": stations,
+        }
+
+
+def _read_table(rig) -> tuple[dict, str]:
+    from rubsim.calibrate.fit import read_rig_table
+
+    if isinstance(rig, Mapping):
+        table = copy.deepcopy(dict(rig))
+        return table, str(table.get("rig", {}).get("name", "rig"))
+    table = read_rig_table(rig)
+    return table, str(table.get("rig", {}).get("name", Path(str(rig)).stem))
+
+
+def plan_sweep(rig, vary, *, duration: float, settle: float | None = None,
+               speed_rpm: float | None = None, dt: float = 1e-4, design: str = "grid",
+               samples: int | None = None, seed: int = 0,
+               revolutions: int = DEFAULT_REVOLUTIONS, contact_scheme: str = "implicit",
+               motor: str = "balance") -> SweepPlan:
+    """Check a sweep completely before anything runs.
+
+    Parameters are those of :func:`sweep`.
+
+    Raises
+    ------
+    rubsim.errors.InputError
+        One line naming the option, the point and the field.
+    """
+    from rubsim.simulation.options import check_settle, default_settle
+
+    table, name = _read_table(rig)
+    axes = P.axes_from(vary)
+    if design not in P.DESIGNS:
+        raise InputError(f"--design: must be grid, random or lhs, got {design!r}")
+    if design == "grid":
+        if samples is not None:
+            raise InputError("--samples: only with --design random or lhs")
+        points = P.grid_points(axes)
+    else:
+        if samples is None:
+            raise InputError(f"--samples: give the number of points of the {design} design")
+        points = P.sample_points(axes, samples, design, seed)
+    if isinstance(revolutions, bool) or not isinstance(revolutions, int) or not (
+            1 <= revolutions <= 10_000):
+        raise InputError(f"--revolutions: must be a whole number 1 .. 10000, got {revolutions!r}")
+    if speed_rpm is not None and any(a.is_speed for a in axes):
+        raise InputError("--speed: the speed is varied (--vary speed=...); drop --speed")
+    settle = default_settle(duration) if settle is None else settle
+    try:
+        check_settle(settle, duration)
+    except InputError as err:
+        raise InputError(f"--{err}") from None
+    run = P.RunPlan(duration=float(duration), settle=float(settle), speed_rpm=speed_rpm,
+                    dt=float(dt), contact_scheme=contact_scheme, motor=motor)
+    P.check_points(table, axes, points, run, where=f"{name} (sweep)")
+    return SweepPlan(table, name, axes, points, run, design, int(seed), revolutions)
+
+
+# -- on the workers ---------------------------------------------------------------------------
+def run_flat_point(index: int, table: dict, axes: list, values, run: P.RunPlan,
+                   revolutions: int, stations: list[str], record_file: str = ""):
+    """Worker task: one point from the base table and its parameter values."""
+    from rubsim.sweep.point import PointResult, run_point
+
+    try:
+        point_table = P.point_table(table, axes, values)
+        options = run.options(P.point_speed(axes, values))
+    except Exception as err:  # noqa: BLE001 -- recorded with the point
+        return PointResult(index, {"status": 2}, f"{type(err).__name__}: {err}"[:300])
+    return run_point(index, point_table, options, revolutions, stations, record_file)
+
+
+def warm_up(table: dict, axes: list, values, run: P.RunPlan) -> list[str]:
+    """A 20-step run of a point: compiles (or loads) the numba kernels; returns the stations."""
+    from rubsim.config.loader import rig_from_data
+    from rubsim.simulation.options import RunOptions
+    from rubsim.simulation.run import simulate
+
+    rig = rig_from_data(P.point_table(table, axes, values), "sweep warm-up")
+    speed = P.point_speed(axes, values) or run.speed_rpm
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = simulate(rig, RunOptions(duration=20 * run.dt, speed_rpm=speed, dt=run.dt,
+                                       contact_scheme=run.contact_scheme, motor=run.motor))
+    return res.stations
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _client(client, scheduler: str | None, workers: int | None):
+    """(client, owned cluster or None); a local cluster retries a dead worker's task once."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    if client is not None:
+        return client, None
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="10s"), None
+        except (OSError, TimeoutError) as err:
+            raise InputError(f"--scheduler {scheduler}: cannot connect ({err})") from None
+    n = workers or _cores()
+    single = {v: "1" for v in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS")}
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1,
+                          "distributed.worker.daemon": False}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR,
+                               env=single)
+    return Client(cluster), cluster
+
+
+@dataclass
+class SweepStats:
+    """What a call of :func:`execute` did (for the progress line and the benchmark)."""
+
+    submitted: int = 0
+    done: int = 0
+    failed: int = 0
+    skipped: int = 0
+    wall_s: float = 0.0
+    point_wall_s: float = 0.0
+    workers: int = 0
+
+
+def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | None = None,
+            workers: int | None = None, records: str | Path | None = None,
+            retry_failed: bool = False,
+            progress: Callable[[int, int, int, bool], None] | None = None) -> SweepStats:
+    """Run the pending points of a checked sweep into the store at ``out``.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+    out : path
+        The Zarr store (created, or reopened to resume).
+    client, scheduler, workers
+        See :func:`sweep`.
+    records : path, optional
+        Folder for one NetCDF results file per point.
+    retry_failed : bool
+        Run the points recorded as failed again.
+    progress : callable, optional
+        ``progress(finished, to_run, index, failed)`` after each point is written.
+
+    Returns
+    -------
+    SweepStats
+    """
+    t0 = time.perf_counter()
+    if records is not None:
+        Path(records).mkdir(parents=True, exist_ok=True)
+    stations = warm_up(plan.table, plan.axes, plan.points[0], plan.run)
+    sizes = {"axis": 2, "order": 4, "revolution": plan.revolutions, "station": len(stations)}
+    group = store.open_or_create(out, plan.spec(stations), plan.points, sizes, stations)
+    todo = store.pending(group, retry_failed)
+    stats = SweepStats(skipped=plan.size - len(todo))
+    if len(todo) == 0:
+        stats.wall_s = time.perf_counter() - t0
+        return stats
+    client, cluster = _client(client, scheduler, workers)
+    try:
+        stats.workers = len(client.scheduler_info(n_workers=-1)["workers"])
+        if cluster is None:  # an existing cluster: every worker loads or builds its cache
+            client.run(warm_up, plan.table, plan.axes, plan.points[0], plan.run)
+        table = client.scatter(plan.table, broadcast=True)
+        futures = [
+            client.submit(run_flat_point, int(i), table, plan.axes, plan.points[i], plan.run,
+                          plan.revolutions, stations,
+                          str(Path(records) / f"point_{i:06d}.nc") if records else "",
+                          key=f"rubsim-point-{i}-{group.attrs['spec_hash']}", pure=False)
+            for i in todo
+        ]
+        stats.submitted = len(futures)
+        index_of = {f.key: int(i) for f, i in zip(futures, todo)}
+        from distributed import as_completed
+
+        for future, result in as_completed(futures, with_results=True, raise_errors=False):
+            if isinstance(result, BaseException):  # the worker died twice, or was lost
+                i = index_of[future.key]
+                store.write_point(group, i, {"status": 2},
+                                  f"worker lost: {type(result).__name__}: {result}"[:300], 0.0)
+                failed = True
+            else:
+                i = result.index
+                store.write_point(group, i, result.values, result.error, result.wall_s)
+                failed = bool(result.error)
+                stats.point_wall_s += result.wall_s
+            stats.done += 1
+            stats.failed += failed
+            future.release()
+            if progress is not None:
+                progress(stats.done, stats.submitted, i, failed)
+    finally:
+        if cluster is not None:
+            client.close()
+            cluster.close()
+    stats.wall_s = time.perf_counter() - t0
+    return stats
+
+
+def sweep(rig, vary: Mapping[str, object] | Sequence[str], *, duration: float,
+          settle: float | None = None, speed_rpm: float | None = None, dt: float = 1e-4,
+          design: str = "grid", samples: int | None = None, seed: int = 0,
+          out: str | Path | None = None, client=None, scheduler: str | None = None,
+          workers: int | None = None, revolutions: int = DEFAULT_REVOLUTIONS,
+          records: str | Path | None = None, contact_scheme: str = "implicit",
+          motor: str = "balance", retry_failed: bool = False,
+          progress: Callable[[int, int, int, bool], None] | None = None):
+    """Run a parameter sweep of rub simulations; returns it as one xarray Dataset.
+
+    Parameters
+    ----------
+    rig : str, path or dict
+        Built-in rig name, rig-file path, or a raw rig table.
+    vary : mapping or sequence of str
+        ``{"speed": "500:2000:61", "contact.clearance": "0.5um:3um:6"}`` or the CLI strings
+        ``["speed=500:2000:61", ...]`` (see :mod:`rubsim.sweep.params`).
+    duration, settle, dt : float
+        Simulated time per point, start of the statistics window, time step, s.
+    speed_rpm : float, optional
+        The speed when it is not varied, rpm.
+    design : {"grid", "random", "lhs"}
+        Every combination, or ``samples`` random / Latin-hypercube points (``seed``).
+    out : path, optional
+        The Zarr store, written as points finish; re-running resumes it. Without it a
+        temporary store is used and removed.
+    client : distributed.Client, optional
+        Run on this client (a notebook's); else ``scheduler`` or a local cluster of
+        ``workers`` processes (default: the cores).
+    revolutions : int
+        Poincaré samples kept per point (the last revolutions).
+    records : path, optional
+        Keep each point's full records, one NetCDF file per point in this folder.
+    contact_scheme, motor : str
+        As :class:`rubsim.simulation.options.RunOptions`.
+    retry_failed : bool
+        Re-run points recorded as failed.
+    progress : callable, optional
+        ``progress(finished, to_run, index, failed)``.
+
+    Returns
+    -------
+    xarray.Dataset
+        See :func:`rubsim.sweep.store.open_sweep`.
+    """
+    plan = plan_sweep(rig, vary, duration=duration, settle=settle, speed_rpm=speed_rpm, dt=dt,
+                      design=design, samples=samples, seed=seed, revolutions=revolutions,
+                      contact_scheme=contact_scheme, motor=motor)
+    if out is None:
+        with tempfile.TemporaryDirectory(prefix="rubsim-sweep-") as tmp:
+            path = Path(tmp) / "sweep.zarr"
+            execute(plan, path, client=client, scheduler=scheduler, workers=workers,
+                    records=records, retry_failed=retry_failed, progress=progress)
+            return store.open_sweep(path).load()
+    execute(plan, out, client=client, scheduler=scheduler, workers=workers, records=records,
+            retry_failed=retry_failed, progress=progress)
+    return store.open_sweep(out)
+
+
+def describe(plan: SweepPlan) -> str:
+    """One line: points, axes and run plan."""
+    axes = " x ".join(f"{a.name} ({len(a.values)})" if plan.design == "grid" else a.name
+                      for a in plan.axes)
+    return (f"{plan.size} points ({plan.design}: {axes}), {plan.run.duration:g} s each, "
+            f"statistics from {plan.run.settle:g} s")
+
