@@ -593,6 +593,76 @@ def paper(
     console.print(f"report: {study.report}  ({study.wall_s:.0f} s)")
 
 
+@app.command()
+@clean_errors
+def sweep(
+    rig: RigArg,
+    vary: Annotated[
+        list[str],
+        typer.Option("--vary", help="NAME=START:STOP:N or NAME=A,B,C (repeat): speed (rpm) or "
+                     "a rig-file path such as contact.clearance=0.5um:3um:6."),
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", parser=path_value,
+                           help="Zarr store (a folder); re-running resumes it.")
+    ],
+    duration: Annotated[
+        float, typer.Option("--duration", parser=NUMBER, help="Simulated time per point, s.")
+    ] = 2.0,
+    settle: Annotated[
+        float | None,
+        typer.Option("--settle", parser=NUMBER, help="Statistics start, s (default 1 s, or a "
+                     "fifth of a shorter run)."),
+    ] = None,
+    speed: Annotated[
+        float | None,
+        typer.Option("--speed", parser=NUMBER, help="Speed when not varied, rpm."),
+    ] = None,
+    dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
+    design: Annotated[str, typer.Option("--design", help="grid, random or lhs.")] = "grid",
+    samples: Annotated[
+        int | None,
+        typer.Option("--samples", parser=WHOLE_NUMBER, help="Points of a random/lhs design."),
+    ] = None,
+    seed: Annotated[
+        int, typer.Option("--seed", parser=WHOLE_NUMBER, help="Seed of a random/lhs design.")
+    ] = 0,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="tcp://host:port of a dask cluster.")
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option("--workers", parser=WHOLE_NUMBER, help="Local workers (default: cores)."),
+    ] = None,
+    revolutions: Annotated[
+        int, typer.Option("--revolutions", parser=WHOLE_NUMBER,
+                          help="Poincaré samples kept per point.")
+    ] = 64,
+    records: Annotated[
+        Path | None,
+        typer.Option("--records", parser=path_value, help="Folder: one results file per point."),
+    ] = None,
+    retry_failed: Annotated[
+        bool, typer.Option("--retry-failed", help="Re-run points recorded as failed.")
+    ] = False,
+    contact: Annotated[str, typer.Option("--contact", help="implicit or explicit.")] = "implicit",
+    motor: Annotated[str, typer.Option("--motor", help="balance, pi or none.")] = "balance",
+    figures: Annotated[
+        Path | None,
+        typer.Option("--figures", parser=path_value,
+                     help="Folder for the regime map, bifurcation diagram and waterfall."),
+    ] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Parameter sweep on dask: regimes, Poincaré samples, ½X..3X per point, in a Zarr store."""
+    from rubsim.sweep.command import run_command
+
+    run_command(rig, vary, duration=duration, settle=settle, speed=speed, dt=dt, design=design,
+                samples=samples, seed=seed, out=out, scheduler=scheduler, workers=workers,
+                revolutions=revolutions, records=records, retry_failed=retry_failed,
+                contact=contact, motor=motor, figures=figures, json_out=json_out)
+
+
 def _retarget(staging: Path, out: Path) -> None:
     """Paths into the staging folder, in the study's JSON, name the final folder instead."""
     from rubsim.atomic import write_text_atomic

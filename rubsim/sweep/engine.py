@@ -35,6 +35,8 @@ from rubsim.sweep import store
 
 #: Poincaré samples kept per point by default (the last revolutions of the window).
 DEFAULT_REVOLUTIONS = 64
+#: The stored full spectrum reaches this many times the top speed (at most Nyquist).
+SPECTRUM_ORDERS = 5.0
 
 
 @dataclass
@@ -49,6 +51,7 @@ class SweepPlan:
     design: str
     seed: int
     revolutions: int
+    fmax_hz: float
 
     @property
     def size(self) -> int:
@@ -67,6 +70,7 @@ class SweepPlan:
             "seed": self.seed,
             "run": asdict(self.run),
             "revolutions": self.revolutions,
+            "spectrum_fmax_hz": self.fmax_hz,
             "stations": stations,
         }
 
@@ -122,12 +126,16 @@ def plan_sweep(rig, vary, *, duration: float, settle: float | None = None,
     run = P.RunPlan(duration=float(duration), settle=float(settle), speed_rpm=speed_rpm,
                     dt=float(dt), contact_scheme=contact_scheme, motor=motor)
     P.check_points(table, axes, points, run, where=f"{name} (sweep)")
-    return SweepPlan(table, name, axes, points, run, design, int(seed), revolutions)
+    top = max(float(np.max(points[:, j])) for j, a in enumerate(axes) if a.is_speed) if any(
+        a.is_speed for a in axes) else float(speed_rpm)
+    fmax = min(SPECTRUM_ORDERS * top / 60.0, 0.5 / dt)
+    return SweepPlan(table, name, axes, points, run, design, int(seed), revolutions, fmax)
 
 
 # -- on the workers ---------------------------------------------------------------------------
 def run_flat_point(index: int, table: dict, axes: list, values, run: P.RunPlan,
-                   revolutions: int, stations: list[str], record_file: str = ""):
+                   revolutions: int, stations: list[str], fmax_hz: float,
+                   record_file: str = ""):
     """Worker task: one point from the base table and its parameter values."""
     from rubsim.sweep.point import PointResult, run_point
 
@@ -136,7 +144,7 @@ def run_flat_point(index: int, table: dict, axes: list, values, run: P.RunPlan,
         options = run.options(P.point_speed(axes, values))
     except Exception as err:  # noqa: BLE001 -- recorded with the point
         return PointResult(index, {"status": 2}, f"{type(err).__name__}: {err}"[:300])
-    return run_point(index, point_table, options, revolutions, stations, record_file)
+    return run_point(index, point_table, options, revolutions, stations, fmax_hz, record_file)
 
 
 def warm_up(table: dict, axes: list, values, run: P.RunPlan) -> list[str]:
@@ -224,8 +232,7 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
     if records is not None:
         Path(records).mkdir(parents=True, exist_ok=True)
     stations = warm_up(plan.table, plan.axes, plan.points[0], plan.run)
-    sizes = {"axis": 2, "order": 4, "revolution": plan.revolutions, "station": len(stations)}
-    group = store.open_or_create(out, plan.spec(stations), plan.points, sizes, stations)
+    group = store.open_or_create(out, plan.spec(stations), plan.points)
     todo = store.pending(group, retry_failed)
     stats = SweepStats(skipped=plan.size - len(todo))
     if len(todo) == 0:
@@ -239,7 +246,7 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
         table = client.scatter(plan.table, broadcast=True)
         futures = [
             client.submit(run_flat_point, int(i), table, plan.axes, plan.points[i], plan.run,
-                          plan.revolutions, stations,
+                          plan.revolutions, stations, plan.fmax_hz,
                           str(Path(records) / f"point_{i:06d}.nc") if records else "",
                           key=f"rubsim-point-{i}-{group.attrs['spec_hash']}", pure=False)
             for i in todo

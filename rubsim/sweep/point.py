@@ -22,6 +22,23 @@ from rubsim.sweep import regimes
 #: Shaft orders whose amplitude each point keeps.
 ORDERS = (0.5, 1.0, 2.0, 3.0)
 AXES = ("x", "y")
+#: Bins of the stored full spectrum on each side of 0 Hz.
+SPECTRUM_BINS = 128
+
+
+def spectrum_frequencies(fmax_hz: float) -> np.ndarray:
+    """Centres of the stored full-spectrum bins, Hz: -fmax .. fmax in 2 * SPECTRUM_BINS + 1."""
+    return np.linspace(-fmax_hz, fmax_hz, 2 * SPECTRUM_BINS + 1)
+
+
+def peak_hold(frequency_hz: np.ndarray, amplitude: np.ndarray, fmax_hz: float) -> np.ndarray:
+    """The largest line in each bin of :func:`spectrum_frequencies` (0 where none falls)."""
+    step = fmax_hz / SPECTRUM_BINS
+    j = np.rint(frequency_hz / step).astype(int) + SPECTRUM_BINS
+    keep = (j >= 0) & (j <= 2 * SPECTRUM_BINS)
+    out = np.zeros(2 * SPECTRUM_BINS + 1)
+    np.maximum.at(out, j[keep], amplitude[keep])
+    return out
 
 
 @dataclass(frozen=True)
@@ -61,6 +78,8 @@ VARIABLES: dict[str, Variable] = {
     "whirl_frequency": Variable((), "float32", "Hz",
                                 "full spectrum: frequency of the largest line (< 0 backward)"),
     "whirl_amplitude": Variable((), "float32", "um", "full spectrum: largest line"),
+    "spectrum": Variable(("frequency",), "float32", "um",
+                         "full spectrum of the seal orbit, peak-held in bins (< 0 Hz backward)"),
     "poincare": Variable(("axis", "revolution"), "float32", "um",
                          "seal orbit once per revolution (last revolutions; NaN if fewer)"),
     "record_file": Variable((), "str", "", "per-point records file ('' if not kept)"),
@@ -87,7 +106,8 @@ def _seal_orbit(result) -> tuple[np.ndarray, np.ndarray]:
     return rd.sel(axis="x").values.astype(float), rd.sel(axis="y").values.astype(float)
 
 
-def measure(result, settle: float, n_revolutions: int, stations: list[str]) -> dict:
+def measure(result, settle: float, n_revolutions: int, stations: list[str],
+            fmax_hz: float) -> dict:
     """The per-point values (:data:`VARIABLES`) of a finished run, in their units."""
     from rubsim.signal.contact_stats import contact_statistics
     from rubsim.signal.full_spectrum import full_spectrum
@@ -129,7 +149,8 @@ def measure(result, settle: float, n_revolutions: int, stations: list[str]) -> d
     backward_peak = float(a[bwd].max()) if bwd.any() else 0.0
     i = int(np.argmax(np.where(fwd | bwd, a, -1.0)))
     out.update(forward_1x=spec.forward(speed_hz), backward_1x=spec.backward(speed_hz),
-               whirl_frequency=float(f[i]), whirl_amplitude=float(a[i]))
+               whirl_frequency=float(f[i]), whirl_amplitude=float(a[i]),
+               spectrum=peak_hold(f, a, fmax_hz))
     marks = keyphasor_indices(ds["shaft_angle"].values)[-n_revolutions:]
     px = np.full(n_revolutions, np.nan)
     py = np.full(n_revolutions, np.nan)
@@ -145,7 +166,7 @@ def measure(result, settle: float, n_revolutions: int, stations: list[str]) -> d
 
 
 def run_point(index: int, table: dict, options, n_revolutions: int, stations: list[str],
-              record_file: str = "") -> PointResult:
+              fmax_hz: float, record_file: str = "") -> PointResult:
     """Build the point's rig, simulate it, measure it; a failure is returned, not raised.
 
     Parameters
@@ -159,6 +180,8 @@ def run_point(index: int, table: dict, options, n_revolutions: int, stations: li
         Poincaré samples kept (the last revolutions).
     stations : list of str
         Stations of the ``orbit_pp`` variable.
+    fmax_hz : float
+        Highest frequency of the stored full spectrum, Hz.
     record_file : str
         Save the point's full records here (NetCDF) when given.
     """
@@ -171,7 +194,7 @@ def run_point(index: int, table: dict, options, n_revolutions: int, stations: li
             warnings.simplefilter("ignore")  # the sweep checked the inputs; warnings repeat
             rig = rig_from_data(table, "sweep point")
             result = simulate(rig, options)
-        values = measure(result, options.settle, n_revolutions, stations)
+        values = measure(result, options.settle, n_revolutions, stations, fmax_hz)
         if record_file:
             result.save(record_file)
             values["record_file"] = record_file

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from rubsim.errors import InputError
-from rubsim.sweep.point import AXES, ORDERS, VARIABLES
+from rubsim.sweep.point import AXES, ORDERS, VARIABLES, spectrum_frequencies
 
 #: Version of the store layout.
 FORMAT = 1
@@ -51,8 +51,7 @@ def _read_attrs(path: Path) -> dict:
     return dict(zarr.open_group(str(path), mode="r").attrs)
 
 
-def open_or_create(path: str | Path, spec: dict, points: np.ndarray,
-                   sizes: dict[str, int], stations: list[str]):
+def open_or_create(path: str | Path, spec: dict, points: np.ndarray):
     """The store's Zarr group, created (whole, then renamed in) or reopened to resume.
 
     Raises
@@ -80,7 +79,7 @@ def open_or_create(path: str | Path, spec: dict, points: np.ndarray,
     part = path.parent / f".{path.name}.{os.getpid()}.part"
     shutil.rmtree(part, ignore_errors=True)
     try:
-        _create(part, spec, digest, points, sizes, stations)
+        _create(part, spec, digest, points)
         os.rename(part, path)
     finally:
         shutil.rmtree(part, ignore_errors=True)
@@ -92,22 +91,22 @@ def _differs(old: dict, new: dict) -> str:
     return "differs in " + ", ".join(keys) if keys else "another definition"
 
 
-def _create(path: Path, spec: dict, digest: str, points: np.ndarray,
-            sizes: dict[str, int], stations: list[str]) -> None:
+def _create(path: Path, spec: dict, digest: str, points: np.ndarray) -> None:
     import zarr
 
     n = len(points)
+    coords = _dimension_coords(spec)
+    sizes = {d: len(v) for d, v in coords.items()}
     g = zarr.open_group(str(path), mode="w")
     g.attrs.update(rubsim_sweep=FORMAT, spec_hash=digest, spec=spec)
     chunk = min(CHUNK_POINTS, n)
-    coords = {"point": np.arange(n), "axis": np.array(AXES), "order": np.array(ORDERS),
-              "revolution": np.arange(-sizes["revolution"], 0), "station": np.array(stations)}
-    for name, values in coords.items():
+    for name, values in {"point": np.arange(n), **coords}.items():
         dtype = str if values.dtype.kind == "U" else values.dtype
         a = g.create_array(name, shape=values.shape, dtype=dtype, dimension_names=(name,),
                            fill_value="" if dtype is str else 0)
         a[:] = values
     g["order"].attrs["units"] = "shaft order"
+    g["frequency"].attrs["units"] = "Hz"
     for j, axis in enumerate(spec["axes"]):
         a = g.create_array(axis["name"], shape=(n,), chunks=(chunk,), dtype="float64",
                            dimension_names=("point",))
@@ -120,6 +119,14 @@ def _create(path: Path, spec: dict, digest: str, points: np.ndarray,
                            dtype=str if var.dtype == "str" else var.dtype,
                            fill_value=_FILL[var.dtype], dimension_names=dims)
         a.attrs.update(units=var.units, long_name=var.long_name)
+
+
+def _dimension_coords(spec: dict) -> dict[str, np.ndarray]:
+    """The values along each non-parameter dimension, from the sweep's definition."""
+    return {"axis": np.array(AXES), "order": np.array(ORDERS),
+            "revolution": np.arange(-spec["revolutions"], 0),
+            "station": np.array(spec["stations"]),
+            "frequency": spectrum_frequencies(spec["spectrum_fmax_hz"])}
 
 
 def pending(group, retry_failed: bool = False) -> np.ndarray:
@@ -173,9 +180,10 @@ def open_sweep(path: str | Path):
     grid = spec["design"] == "grid"
     shape = tuple(len(a["values"]) for a in axes)
     data_vars, coords = {}, {}
-    for d in ("axis", "order", "revolution", "station"):
-        coords[d] = np.asarray(g[d][:])
+    for d, values in _dimension_coords(spec).items():
+        coords[d] = values
     coords["order"] = xr.Variable("order", coords["order"], {"units": "shaft order"})
+    coords["frequency"] = xr.Variable("frequency", coords["frequency"], {"units": "Hz"})
     for name, var in VARIABLES.items():
         values = np.asarray(g[name][:])
         if var.dtype == "str":
