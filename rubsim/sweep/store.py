@@ -201,7 +201,7 @@ def open_sweep(path: str | Path):
         else:
             coords[a["name"]] = xr.Variable("point", vals, meta)
     if not grid:
-        coords["point"] = np.arange(len(g["status"]))
+        coords["point"] = np.arange(g["status"].shape[0])
     ds = xr.Dataset(data_vars, coords)
     ds.attrs.update(spec_hash=attrs["spec_hash"], spec=json.dumps(spec),
                     rig=spec.get("rig", ""), design=spec["design"],

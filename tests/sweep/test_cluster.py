@@ -1,0 +1,95 @@
+"""The sweep on real worker processes: a 2-worker LocalCluster, the CLI, a dying worker."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from rubsim.cli import app
+
+ROOT = Path(__file__).resolve().parents[2]
+runner = CliRunner()
+
+
+def _cli(*args, cwd):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-m", "rubsim", "sweep", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.slow
+def test_cli_sweep_on_a_two_worker_local_cluster_and_resume(tmp_path):
+    args = ["two_disk", "--vary", "speed=1500:4500:3", "--vary", "contact.clearance=2um,20um",
+            "--duration", "0.3", "--settle", "0.1", "--revolutions", "16",
+            "--out", "s.zarr", "--workers", "2", "--figures", "figs", "--json"]
+    res = _cli(*args, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    assert data["workers"] == 2 and data["points"] == 6 and data["run_now"] == 6
+    assert sum(data["regimes"].values()) == 6 and data["failed"] == 0
+    for name in ("regime_map.png", "bifurcation.png", "waterfall.png"):
+        assert (tmp_path / "figs" / name).stat().st_size > 5000
+    again = json.loads(_cli(*args, cwd=tmp_path).stdout)
+    assert again["run_now"] == 0 and again["skipped_finished"] == 6
+    assert again["regimes"] == data["regimes"]
+
+
+@pytest.mark.slow
+def test_a_dead_worker_is_retried_once_then_the_point_fails(tmp_path):
+    from rubsim.sweep.engine import _client
+
+    client, cluster = _client(None, None, 2)
+    try:
+        marker = str(tmp_path / "died-once")
+
+        def dies_first_time(path):
+            import os
+
+            if not os.path.exists(path):
+                open(path, "w").close()
+                os._exit(1)
+            return "ran"
+
+        def always_dies():
+            import os
+
+            os._exit(1)
+
+        assert client.submit(dies_first_time, marker, pure=False).result(timeout=120) == "ran"
+        from distributed import KilledWorker
+
+        with pytest.raises(KilledWorker):
+            client.submit(always_dies, pure=False).result(timeout=120)
+    finally:
+        client.close()
+        cluster.close()
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--vary", "contact.clearance=2MN/m", "--speed", "3000"], "--vary contact.clearance"),
+    (["--vary", "speed=1000,2000", "--design", "lhs"], "--samples"),
+    (["--vary", "speed=1000,2000", "--workers", "0"], "--workers"),
+    (["--vary", "speed=1000,2000", "--settle", "5"], "settle"),
+    (["--vary", "speed=1000,2000", "--revolutions", "0"], "--revolutions"),
+])
+def test_bad_input_is_one_error_line_and_exit_2_before_any_cluster(tmp_path, args, words):
+    res = runner.invoke(app, ["sweep", "two_disk", *args, "--duration", "0.3",
+                              "--out", str(tmp_path / "s.zarr")])
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: ") and words in lines[0]
+    assert not (tmp_path / "s.zarr").exists()
+
+
+def test_an_out_that_is_not_a_store_is_refused(tmp_path):
+    (tmp_path / "data.txt").write_text("keep me")
+    res = runner.invoke(app, ["sweep", "two_disk", "--vary", "speed=1000,2000", "--duration",
+                              "0.3", "--out", str(tmp_path / "data.txt")])
+    assert res.exit_code == 2 and "not a rubsim sweep store" in res.output
+    assert (tmp_path / "data.txt").read_text() == "keep me"
+    np.testing.assert_equal(True, True)
