@@ -51,3 +51,87 @@ def test_no_contact_boundary_is_the_linear_unbalance_orbit_at_the_seal(client):
         one_x = ds["order_amplitude"].sel(speed=s, axis="x", order=1.0,
                                           **{"contact.clearance": c}).item()
         assert one_x == pytest.approx(a * 1e6, rel=2e-3)
+
+
+# -- Jeffcott rotor with an annular seal ---------------------------------------------------------
+# A 15 mm steel shaft, 0.6 m between two stiff bearings, a 10 kg disk at mid-span rubbing an
+# annular seal on a housing 1e4 times heavier and stiffer than the contact (a fixed stator),
+# no gravity. k = 48 EI / L^3 (Euler-Bernoulli, simply supported; slenderness 40 makes shear
+# negligible), m = disk + 17/35 of the shaft (Rayleigh's effective mass of a simply supported
+# beam with a central mass), c = alpha m (Rayleigh mass damping).
+E, G, RHO, D, L = 2.1e11, 8.1e10, 7800.0, 0.015, 0.6
+M_DISK, ME, ALPHA, K_S, DELTA = 10.0, 1e-4, 10.6, 2.5e5, 30e-6
+K = 48 * E * (np.pi * D**4 / 64) / L**3
+M = M_DISK + 17 / 35 * RHO * np.pi * D**2 / 4 * L
+C = ALPHA * M
+
+
+def jeffcott(friction: float = 0.1) -> dict:
+    return {
+        "rig": {"name": "jeffcott"},
+        "materials": [{"name": "steel", "E": E, "G": G, "rho": RHO}],
+        "shaft": [{"length": L, "outer_diameter": D, "material": "steel", "elements": 4}],
+        "labels": {"drive": 1, "disk": 3},
+        "disks": [{"node": "disk", "mass": M_DISK, "Id": 0.05, "Ip": 0.1}],
+        "bearings": [{"node": 1, "type": "constant", "kxx": 1e9, "kyy": 1e9},
+                     {"node": 5, "type": "constant", "kxx": 1e9, "kyy": 1e9}],
+        "housing": {"mass": 1000.0, "inertia": [10.0, 10.0, 10.0], "stiffness": [1e11] * 6,
+                    "damping": [1e6] * 6},
+        "contact": {"node": "disk", "kind": "annular", "clearance": DELTA, "stiffness": K_S,
+                    "friction": friction, "rotor_diameter": 0.1},
+        "unbalance": [{"node": "disk", "me": ME}],
+        "damping": {"rayleigh_mass": ALPHA},
+        "gravity": 0.0,
+    }
+
+
+def linear_radius(w):
+    """Jeffcott unbalance orbit radius, m: me w^2 / |k - m w^2 + i c w|."""
+    return ME * w**2 / abs(K - M * w**2 + 1j * C * w)
+
+
+def full_rub_radii(w, mu):
+    """Synchronous full annular rub radii r > delta, m, from the closed form (Black 1968;
+    Choy & Padovan 1987) r |k - m w^2 + k_s (1 - d/r) + i (c w + mu k_s (1 - d/r))| = m e w^2,
+    a quadratic in r since r (1 - d/r) = r - d."""
+    a, b = K - M * w**2 + K_S, K_S * DELTA
+    c, d = C * w + mu * K_S, mu * K_S * DELTA
+    f = ME * w**2
+    roots = np.roots([a * a + c * c, -2 * (a * b + c * d), b * b + d * d - f * f])
+    return sorted(r.real for r in roots if abs(r.imag) < 1e-12 and r.real > DELTA)
+
+
+@pytest.mark.slow
+def test_jeffcott_regimes_over_speed_and_friction_agree_with_the_closed_forms(client):
+    from scipy.optimize import brentq
+
+    wn = np.sqrt(K / M)
+    # contact onsets: the linear orbit reaches the clearance below and above the critical
+    w1 = brentq(lambda w: linear_radius(w) - DELTA, 0.3 * wn, wn)
+    w2 = brentq(lambda w: linear_radius(w) - DELTA, wn, 3 * wn)
+    rpm = [0.97 * w1 / RPM, 1.03 * w1 / RPM, wn / RPM, 0.97 * w2 / RPM, 1.03 * w2 / RPM]
+    ds = sweep(jeffcott(0.1), {"speed": rpm}, duration=2.5, settle=1.0, client=client,
+               revolutions=16, motor="none")
+    regimes = [ds["contact_regime"].sel(speed=s).item() for s in rpm]
+    assert regimes == ["no_contact", "full_annular_rub", "full_annular_rub",
+                       "full_annular_rub", "no_contact"]
+    for s in rpm[1:4]:
+        (r_closed,) = full_rub_radii(s * RPM, 0.1)
+        p = ds["poincare"].sel(speed=s)
+        r_sim = float(np.hypot(p.sel(axis="x"), p.sel(axis="y")).mean()) * 1e-6
+        # the penetration r - delta (what the contact force depends on) within 5 %
+        assert r_sim - DELTA == pytest.approx(r_closed - DELTA, rel=0.05), s
+        assert ds["whirl_frequency"].sel(speed=s).item() == pytest.approx(s / 60, abs=1.0)
+    for s in (rpm[0], rpm[-1]):  # no contact: the linear orbit itself
+        p = ds["poincare"].sel(speed=s)
+        r_sim = float(np.hypot(p.sel(axis="x"), p.sel(axis="y")).mean()) * 1e-6
+        assert r_sim == pytest.approx(linear_radius(s * RPM), rel=0.01)
+    # more friction at the critical: backward dry whip at -sqrt((k + k_s) / m)
+    whip = sweep(jeffcott(), {"speed": [wn / RPM], "contact.friction": [0.1, 0.6]},
+                 duration=2.0, settle=1.0, client=client, revolutions=16, motor="none")
+    low, high = (whip.sel(**{"contact.friction": f}).isel(speed=0) for f in (0.1, 0.6))
+    assert low["contact_regime"].item() == "full_annular_rub"
+    assert high["contact_regime"].item() == "dry_whip"
+    f_whip = -np.sqrt((K + K_S) / M) / (2 * np.pi)
+    assert high["whirl_frequency"].item() == pytest.approx(f_whip, rel=0.02)
+    assert high["motion"].item() == "quasi_periodic"  # whirl incommensurate with the spin
