@@ -11,6 +11,8 @@ out, each written to the Zarr store as it finishes.
   and the sweep goes on; a point whose worker dies is run once more on another worker
   (``allowed-failures = 1`` on a local cluster; an existing cluster keeps its own setting)
   and recorded as failed if that dies too.
+- **Store**: finished points are written together at most every ``FLUSH_S`` (and whatever
+  finished when the sweep is interrupted), so writing costs the driver little.
 - **Resume**: points already in the store (done or failed) are not run again
   (``retry_failed`` re-runs the failed ones).
 """
@@ -35,6 +37,9 @@ from rubsim.sweep import store
 
 #: Poincaré samples kept per point by default (the last revolutions of the window).
 DEFAULT_REVOLUTIONS = 64
+#: Finished points are written to the store at most this often, s (a killed sweep loses at
+#: most the points of the last interval; they are run again on resume).
+FLUSH_S = 1.0
 #: The stored full spectrum reaches this many times the top speed (at most Nyquist).
 SPECTRUM_ORDERS = 5.0
 
@@ -240,7 +245,7 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
         return stats
     client, cluster = _client(client, scheduler, workers)
     try:
-        stats.workers = len(client.scheduler_info(n_workers=-1)["workers"])
+        stats.workers = len(client.nthreads())
         if cluster is None:  # an existing cluster: every worker loads or builds its cache
             client.run(warm_up, plan.table, plan.axes, plan.points[0], plan.run)
         table = client.scatter(plan.table, broadcast=True)
@@ -255,22 +260,29 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
         index_of = {f.key: int(i) for f, i in zip(futures, todo)}
         from distributed import as_completed
 
-        for future, result in as_completed(futures, with_results=True, raise_errors=False):
-            if isinstance(result, BaseException):  # the worker died twice, or was lost
-                i = index_of[future.key]
-                store.write_point(group, i, {"status": 2},
-                                  f"worker lost: {type(result).__name__}: {result}"[:300], 0.0)
-                failed = True
-            else:
-                i = result.index
-                store.write_point(group, i, result.values, result.error, result.wall_s)
-                failed = bool(result.error)
-                stats.point_wall_s += result.wall_s
-            stats.done += 1
-            stats.failed += failed
-            future.release()
-            if progress is not None:
-                progress(stats.done, stats.submitted, i, failed)
+        from rubsim.sweep.point import PointResult
+
+        batch: list = []
+        last_flush = time.perf_counter()
+        try:
+            for future, result in as_completed(futures, with_results=True,
+                                               raise_errors=False):
+                if isinstance(result, BaseException):  # the worker died twice, or was lost
+                    result = PointResult(index_of[future.key], {"status": 2},
+                                         f"worker lost: {type(result).__name__}: {result}"[:300])
+                else:
+                    stats.point_wall_s += result.wall_s
+                batch.append(result)
+                stats.done += 1
+                stats.failed += bool(result.error)
+                future.release()
+                if time.perf_counter() - last_flush >= FLUSH_S:
+                    store.write_points(group, batch)
+                    batch, last_flush = [], time.perf_counter()
+                if progress is not None:
+                    progress(stats.done, stats.submitted, result.index, bool(result.error))
+        finally:  # finished points are written even when the sweep is interrupted
+            store.write_points(group, batch)
     finally:
         if cluster is not None:
             client.close()

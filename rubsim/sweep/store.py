@@ -138,20 +138,42 @@ def pending(group, retry_failed: bool = False) -> np.ndarray:
     return np.flatnonzero(todo)
 
 
-def write_point(group, index: int, values: dict, error: str, wall_s: float) -> None:
-    """Write one point's values, its status last (a point is done only once whole)."""
-    for name, value in values.items():
+def write_points(group, batch: list) -> None:
+    """Write finished points (``PointResult``-like: index, values, error, wall_s), one
+    assignment per variable, the statuses last (a point is done only once whole)."""
+    if not batch:
+        return
+    order = sorted(range(len(batch)), key=lambda j: batch[j].index)
+    batch = [batch[j] for j in order]
+    idx = np.array([p.index for p in batch])
+    for name, var in VARIABLES.items():
         if name == "status":
             continue
-        var = VARIABLES[name]
-        arr = group[name]
-        if var.dtype == "str":
-            arr[index] = str(value)
+        if name == "error":
+            values = [p.error for p in batch]
+        elif name == "wall_s":
+            values = [p.wall_s for p in batch]
         else:
-            arr[index] = np.asarray(value, dtype=float if "float" in var.dtype else None)
-    group["error"][index] = error
-    group["wall_s"][index] = wall_s
-    group["status"][index] = int(values.get("status", 2 if error else 1))
+            have = [name in p.values for p in batch]
+            if not any(have):
+                continue
+            if not all(have):  # failed points among finished ones: write those that have it
+                _write(group[name], var, idx[np.array(have)],
+                       [p.values[name] for p in batch if name in p.values])
+                continue
+            values = [p.values[name] for p in batch]
+        _write(group[name], var, idx, values)
+    status = [int(p.values.get("status", 2 if p.error else 1)) for p in batch]
+    group["status"].oindex[idx] = np.array(status, dtype="int8")
+
+
+def _write(arr, var, idx: np.ndarray, values: list) -> None:
+    if var.dtype == "str":
+        data = np.array([str(v) for v in values], dtype=object)
+    else:
+        data = np.asarray(values, dtype=var.dtype)
+    sel = (idx,) + (slice(None),) * (arr.ndim - 1)
+    arr.oindex[sel] = data
 
 
 def open_sweep(path: str | Path):
