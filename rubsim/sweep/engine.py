@@ -81,12 +81,12 @@ class SweepPlan:
 
 
 def _read_table(rig) -> tuple[dict, str]:
-    from rubsim.calibrate.fit import read_rig_table
+    from rubsim.config.loader import _read as read_rig_table
 
     if isinstance(rig, Mapping):
         table = copy.deepcopy(dict(rig))
         return table, str(table.get("rig", {}).get("name", "rig"))
-    table = read_rig_table(rig)
+    table = read_rig_table(rig)[0]
     return table, str(table.get("rig", {}).get("name", Path(str(rig)).stem))
 
 
@@ -192,8 +192,28 @@ def _client(client, scheduler: str | None, workers: int | None):
                           "distributed.worker.daemon": False}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR,
-                               env=single)
+                               env=single, preload=["rubsim.sweep.preload"])
     return Client(cluster), cluster
+
+
+def _close(client, cluster) -> None:
+    """Close a cluster this sweep started (an existing client is left alone)."""
+    if cluster is not None:
+        client.close()
+        cluster.close()
+
+
+def _has_pending(out: str | Path, retry_failed: bool) -> bool:
+    """True unless ``out`` is a store with every point finished (resumed: nothing to run)."""
+    path = Path(out)
+    if not store._is_store(path):
+        return True
+    try:
+        import zarr
+
+        return len(store.pending(zarr.open_group(str(path), mode="r"), retry_failed)) > 0
+    except Exception:  # noqa: BLE001 -- not readable: open_or_create says why
+        return True
 
 
 @dataclass
@@ -236,14 +256,30 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
     t0 = time.perf_counter()
     if records is not None:
         Path(records).mkdir(parents=True, exist_ok=True)
-    stations = warm_up(plan.table, plan.axes, plan.points[0], plan.run)
-    group = store.open_or_create(out, plan.spec(stations), plan.points)
+    starting = None
+    if client is None and scheduler is None and _has_pending(out, retry_failed):
+        # the local workers start (and import, see rubsim.sweep.preload) while this process
+        # warms the numba cache; they compile nothing before their first point
+        from concurrent.futures import ThreadPoolExecutor
+
+        pool = ThreadPoolExecutor(max_workers=1)
+        starting = pool.submit(_client, None, None, workers)
+        pool.shutdown(wait=False)
+    try:
+        stations = warm_up(plan.table, plan.axes, plan.points[0], plan.run)
+        group = store.open_or_create(out, plan.spec(stations), plan.points)
+    except BaseException:
+        if starting is not None:
+            _close(*starting.result())
+        raise
     todo = store.pending(group, retry_failed)
     stats = SweepStats(skipped=plan.size - len(todo))
     if len(todo) == 0:
+        if starting is not None:
+            _close(*starting.result())
         stats.wall_s = time.perf_counter() - t0
         return stats
-    client, cluster = _client(client, scheduler, workers)
+    client, cluster = starting.result() if starting else _client(client, scheduler, workers)
     try:
         stats.workers = len(client.nthreads())
         if cluster is None:  # an existing cluster: every worker loads or builds its cache
@@ -284,9 +320,7 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
         finally:  # finished points are written even when the sweep is interrupted
             store.write_points(group, batch)
     finally:
-        if cluster is not None:
-            client.close()
-            cluster.close()
+        _close(client, cluster)
     stats.wall_s = time.perf_counter() - t0
     return stats
 

@@ -210,6 +210,49 @@ def sample_points(axes: Sequence[Axis], n: int, design: str, seed: int = 0) -> n
     return lo + unit * (hi - lo)
 
 
+# -- dotted paths into the raw rig table (the rules of rubsim.calibrate's paths; kept here so a
+# worker does not import rubsim.calibrate, 2.6 s of scipy.optimize, scipy.stats, matplotlib)
+def _step(node, token: str, path: str):
+    """(container, key) for ``token`` in ``node``: a list entry from 1, or a mapping key."""
+    if isinstance(node, list):
+        if not token.isdigit() or not 1 <= int(token) <= len(node):
+            raise InputError(f"--vary {path}: {token!r} is not an entry 1..{len(node)} of a list")
+        return node, int(token) - 1
+    if isinstance(node, dict):
+        if token not in node:
+            raise InputError(f"--vary {path}: no key {token!r} (keys: {', '.join(node)})")
+        return node, token
+    raise InputError(f"--vary {path}: cannot descend into {type(node).__name__} at {token!r}")
+
+
+def get_path(table: dict, path: str):
+    """The value at a dotted path of a raw rig table (list entries from 1)."""
+    node = table
+    for token in path.split("."):
+        container, key = _step(node, token, path)
+        node = container[key]
+    return node
+
+
+def set_path(table: dict, path: str, value) -> dict:
+    """A deep copy of the table with ``value`` at ``path``; the last key may be new (a field
+    left at its schema default)."""
+    import copy
+
+    out = copy.deepcopy(table)
+    tokens = path.split(".")
+    node = out
+    for token in tokens[:-1]:
+        container, key = _step(node, token, path)
+        node = container[key]
+    if isinstance(node, dict):
+        node[tokens[-1]] = value
+        return out
+    container, key = _step(node, tokens[-1], path)
+    container[key] = value
+    return out
+
+
 @dataclass(frozen=True)
 class RunPlan:
     """How each point runs (the same for all of them).
@@ -250,8 +293,6 @@ class RunPlan:
 
 def point_table(table: dict, axes: Sequence[Axis], values: Sequence[float]) -> dict:
     """The rig table of one point (its rig-file paths set, SI numbers)."""
-    from rubsim.calibrate.frequencies import set_path
-
     out = table
     for axis, v in zip(axes, values):
         if not axis.is_speed:
@@ -269,20 +310,16 @@ def point_speed(axes: Sequence[Axis], values: Sequence[float]) -> float | None:
 
 def _check_path(table: dict, axis: Axis) -> None:
     """The path exists, holds a number, and the schema accepts the values as written."""
-    from rubsim.calibrate.frequencies import CalibrationError, get_path
     from rubsim.config.loader import RigFileError, parse_rig
 
     try:
         current = get_path(table, axis.name)
-    except CalibrationError as err:
+    except InputError as err:
         # a field left at its schema default may be set (its container exists)
         parent, _, last = axis.name.rpartition(".")
-        try:
-            container = get_path(table, parent) if parent else table
-        except CalibrationError:
-            raise InputError(f"--vary {axis.name}: {err}") from None
+        container = get_path(table, parent) if parent else table
         if not isinstance(container, dict):
-            raise InputError(f"--vary {axis.name}: {err}") from None
+            raise err from None
         current = None
     if isinstance(current, (bool, list, dict)) or (isinstance(current, str) and not
                                                    _NUMBER_UNIT.match(current)):
@@ -296,16 +333,7 @@ def _check_path(table: dict, axis: Axis) -> None:
 
 def _set_text(table: dict, path: str, text: str) -> dict:
     """The table with the raw text (number and unit) at ``path``, for the schema."""
-    from rubsim.calibrate.frequencies import set_path
-
-    out = set_path(table, path, 0.0)
-    node = out
-    tokens = path.split(".")
-    for token in tokens[:-1]:
-        node = node[int(token) - 1] if isinstance(node, list) else node[token]
-    key = int(tokens[-1]) - 1 if isinstance(node, list) else tokens[-1]
-    node[key] = text if " " in text else float(text)
-    return out
+    return set_path(table, path, text if " " in text else float(text))
 
 
 def check_points(table: dict, axes: Sequence[Axis], points: np.ndarray, plan: RunPlan,
