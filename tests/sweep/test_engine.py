@@ -160,3 +160,18 @@ def test_bad_sweeps_stop_before_anything_runs():
     del table["contact"]
     with pytest.raises(InputError, match="no \\[contact\\]"):
         plan_sweep(table, {"speed": [3000.0]}, duration=0.3)
+
+
+def test_per_point_records_are_kept_and_named_in_the_dataset(client, tmp_path):
+    from rubsim.simulation.results import SimulationResult
+
+    ds = sweep("two_disk", {"speed": [3000.0, 4000.0]}, duration=DURATION, settle=SETTLE,
+               out=tmp_path / "r.zarr", client=client, revolutions=16,
+               records=tmp_path / "records")
+    files = [ds["record_file"].sel(speed=s).item() for s in (3000.0, 4000.0)]
+    assert files == [str(tmp_path / "records" / f"point_{i:06d}.nc") for i in (0, 1)]
+    run = SimulationResult.load(files[1])
+    assert run.options["speed_rpm"] == 4000.0
+    # the record and the dataset agree: contact fraction of the settled window
+    assert run.summary(SETTLE)["contact_fraction"] == pytest.approx(
+        float(ds["contact_fraction"].sel(speed=4000.0)), rel=1e-6)
