@@ -153,18 +153,32 @@ def run_flat_point(index: int, table: dict, axes: list, values, run: P.RunPlan,
 
 
 def warm_up(table: dict, axes: list, values, run: P.RunPlan) -> list[str]:
-    """A 20-step run of a point: compiles (or loads) the numba kernels; returns the stations."""
+    """A 20-step run of a point: compiles (or loads) the numba kernels; returns the stations
+    (one label per recorded node, as :attr:`SimulationResult.stations`).
+
+    A point that fails in these 20 steps is not an error here: it fails, recorded, when it
+    runs.
+    """
     from rubsim.config.loader import rig_from_data
     from rubsim.simulation.options import RunOptions
+    from rubsim.simulation.records import stations as recorded_stations
     from rubsim.simulation.run import simulate
 
     rig = rig_from_data(P.point_table(table, axes, values), "sweep warm-up")
     speed = P.point_speed(axes, values) or run.speed_rpm
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        res = simulate(rig, RunOptions(duration=20 * run.dt, speed_rpm=speed, dt=run.dt,
-                                       contact_scheme=run.contact_scheme, motor=run.motor))
-    return res.stations
+        try:
+            simulate(rig, RunOptions(duration=20 * run.dt, speed_rpm=speed, dt=run.dt,
+                                     contact_scheme=run.contact_scheme, motor=run.motor))
+        except Exception:  # noqa: BLE001 -- see the docstring
+            pass
+    seen, names = set(), []
+    for name, node in recorded_stations(rig).items():
+        if node not in seen:
+            seen.add(node)
+            names.append(name)
+    return names
 
 
 def _cores() -> int:
@@ -174,8 +188,9 @@ def _cores() -> int:
         return os.cpu_count() or 1
 
 
-def _client(client, scheduler: str | None, workers: int | None):
-    """(client, owned cluster or None); a local cluster retries a dead worker's task once."""
+def _client(client, scheduler: str | None, workers: int | None, preload: bool = True):
+    """(client, owned cluster or None); a local cluster retries a dead worker's task once and
+    its workers import what a point needs as they start (``preload``)."""
     import dask
     from distributed import Client, LocalCluster
 
@@ -192,7 +207,7 @@ def _client(client, scheduler: str | None, workers: int | None):
                           "distributed.worker.daemon": False}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR,
-                               env=single, preload=["rubsim.sweep.preload"])
+                               env=single, preload=["rubsim.sweep.preload"] if preload else [])
     return Client(cluster), cluster
 
 
@@ -225,6 +240,7 @@ class SweepStats:
     failed: int = 0
     skipped: int = 0
     wall_s: float = 0.0
+    startup_s: float = 0.0
     point_wall_s: float = 0.0
     workers: int = 0
 
@@ -247,7 +263,8 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
     retry_failed : bool
         Run the points recorded as failed again.
     progress : callable, optional
-        ``progress(finished, to_run, index, failed)`` after each point is written.
+        ``progress(finished, to_run, index, failed)`` as each point finishes (it is written
+        within ``FLUSH_S``, or when the sweep is interrupted).
 
     Returns
     -------
@@ -293,6 +310,7 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
             for i in todo
         ]
         stats.submitted = len(futures)
+        stats.startup_s = time.perf_counter() - t0  # warm-up, cluster start, submission
         index_of = {f.key: int(i) for f, i in zip(futures, todo)}
         from distributed import as_completed
 

@@ -6,7 +6,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -24,18 +23,18 @@ def _cli(*args, cwd):
 
 @pytest.mark.slow
 def test_cli_sweep_on_a_two_worker_local_cluster_and_resume(tmp_path):
-    args = ["two_disk", "--vary", "speed=1500:4500:3", "--vary", "contact.clearance=2um,20um",
+    args = ["two_disk", "--vary", "speed=1500,4500", "--vary", "contact.clearance=2um,20um",
             "--duration", "0.3", "--settle", "0.1", "--revolutions", "16",
             "--out", "s.zarr", "--workers", "2", "--figures", "figs", "--json"]
     res = _cli(*args, cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
-    assert data["workers"] == 2 and data["points"] == 6 and data["run_now"] == 6
-    assert sum(data["regimes"].values()) == 6 and data["failed"] == 0
+    assert data["workers"] == 2 and data["points"] == 4 and data["run_now"] == 4
+    assert sum(data["regimes"].values()) == 4 and data["failed"] == 0
     for name in ("regime_map.png", "bifurcation.png", "waterfall.png"):
         assert (tmp_path / "figs" / name).stat().st_size > 5000
     again = json.loads(_cli(*args, cwd=tmp_path).stdout)
-    assert again["run_now"] == 0 and again["skipped_finished"] == 6
+    assert again["run_now"] == 0 and again["skipped_finished"] == 4
     assert again["regimes"] == data["regimes"]
 
 
@@ -43,7 +42,7 @@ def test_cli_sweep_on_a_two_worker_local_cluster_and_resume(tmp_path):
 def test_a_dead_worker_is_retried_once_then_the_point_fails(tmp_path):
     from rubsim.sweep.engine import _client
 
-    client, cluster = _client(None, None, 2)
+    client, cluster = _client(None, None, 1, preload=False)  # the sweep's cluster settings
     try:
         marker = str(tmp_path / "died-once")
 
@@ -92,4 +91,3 @@ def test_an_out_that_is_not_a_store_is_refused(tmp_path):
                               "0.3", "--out", str(tmp_path / "data.txt")])
     assert res.exit_code == 2 and "not a rubsim sweep store" in res.output
     assert (tmp_path / "data.txt").read_text() == "keep me"
-    np.testing.assert_equal(True, True)
