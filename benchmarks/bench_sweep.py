@@ -102,7 +102,8 @@ def size(folder: Path) -> None:
     wall = time.perf_counter() - t0
     ds = open_sweep(path)
     assert int((ds["status"] == 1).sum()) == plan.size
-    du = subprocess.run(["du", "-sk", str(path)], capture_output=True, text=True).stdout
+    du = subprocess.run(["du", "-sk", str(path)], capture_output=True, text=True,
+                        check=True).stdout
     files = sum(len(f) for _, _, f in os.walk(path))
     print(f"{plan.size} points: {int(du.split()[0]) / 1024:.1f} MB on disk in {files} files, "
           f"{ds.nbytes / 1e6:.1f} MB in memory, written in {wall:.1f} s "

@@ -42,8 +42,14 @@ def run_command(rig: str, vary: list[str], *, duration: float, settle: float | N
                 figures: Path | None, json_out: bool) -> None:
     """Plan (every point checked), run pending points, print the regime counts."""
     from rich.console import Console
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                               TimeElapsedColumn, TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     from rubsim.sweep.engine import describe, execute, plan_sweep
     from rubsim.sweep.store import open_sweep

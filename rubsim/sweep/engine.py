@@ -171,7 +171,7 @@ def warm_up(table: dict, axes: list, values, run: P.RunPlan) -> list[str]:
         try:
             simulate(rig, RunOptions(duration=20 * run.dt, speed_rpm=speed, dt=run.dt,
                                      contact_scheme=run.contact_scheme, motor=run.motor))
-        except Exception:  # noqa: BLE001 -- see the docstring
+        except Exception:  # noqa: BLE001, S110 -- see the docstring
             pass
     seen, names = set(), []
     for name, node in recorded_stations(rig).items():

@@ -171,7 +171,7 @@ def axes_from(vary: Mapping[str, object] | Sequence[str]) -> list[Axis]:
         raise InputError("--vary: give at least one parameter to vary")
     names = [a.name for a in axes]
     if len(set(names)) != len(names):
-        raise InputError(f"--vary: {sorted(n for n in names if names.count(n) > 1)[0]} "
+        raise InputError(f"--vary: {min(n for n in names if names.count(n) > 1)} "
                          "is varied twice")
     return axes
 
@@ -316,7 +316,7 @@ def _check_path(table: dict, axis: Axis) -> None:
         current = get_path(table, axis.name)
     except InputError as err:
         # a field left at its schema default may be set (its container exists)
-        parent, _, last = axis.name.rpartition(".")
+        parent = axis.name.rpartition(".")[0]
         container = get_path(table, parent) if parent else table
         if not isinstance(container, dict):
             raise err from None

@@ -2,9 +2,9 @@
 needs, so the first point does not pay for them. Importing compiles nothing: the numba
 kernels are loaded from the on-disk cache at their first call."""
 
-import rubsim.config.loader  # noqa: F401
-import rubsim.signal.contact_stats  # noqa: F401
-import rubsim.signal.full_spectrum  # noqa: F401
-import rubsim.signal.orders  # noqa: F401
-import rubsim.simulation.run  # noqa: F401
+import rubsim.config.loader
+import rubsim.signal.contact_stats
+import rubsim.signal.full_spectrum
+import rubsim.signal.orders
+import rubsim.simulation.run
 import rubsim.sweep.point  # noqa: F401

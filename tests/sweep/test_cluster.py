@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -18,7 +19,7 @@ runner = CliRunner()
 def _cli(*args, cwd):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.run([sys.executable, "-m", "rubsim", "sweep", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=300, check=False)
 
 
 @pytest.mark.slow
@@ -91,3 +92,47 @@ def test_an_out_that_is_not_a_store_is_refused(tmp_path):
                               "0.3", "--out", str(tmp_path / "data.txt")])
     assert res.exit_code == 2 and "not a rubsim sweep store" in res.output
     assert (tmp_path / "data.txt").read_text() == "keep me"
+
+
+@pytest.mark.slow
+def test_a_killed_sweep_resumes_without_running_a_finished_point_again(tmp_path):
+    import signal
+    import time
+
+    import zarr
+
+    from rubsim.sweep import open_sweep
+
+    args = [sys.executable, "-m", "rubsim", "sweep", "two_disk", "--vary", "speed=1000:5000:12",
+            "--duration", "0.6", "--settle", "0.2", "--revolutions", "16", "--out", "k.zarr",
+            "--workers", "1", "--json"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    store = tmp_path / "k.zarr"
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline:
+            if (store / "zarr.json").exists():
+                done = (zarr.open_group(str(store), mode="r")["status"][:] == 1).sum()
+                if done >= 2:
+                    break
+            if proc.poll() is not None:
+                pytest.skip("the sweep finished before it could be killed")
+            time.sleep(0.2)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)  # the CLI and its workers, mid-sweep
+        proc.wait()
+    before = open_sweep(store)
+    finished = before["status"].values == 1
+    assert 2 <= finished.sum() < 12
+    res = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True,
+                         timeout=300, check=False)
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    assert data["skipped_finished"] == finished.sum() and data["run_now"] == 12 - finished.sum()
+    after = open_sweep(store)
+    assert (after["status"] == 1).all()
+    # the points finished before the kill were not run again: their worker times are the same
+    np.testing.assert_array_equal(after["wall_s"].values[finished],
+                                  before["wall_s"].values[finished])

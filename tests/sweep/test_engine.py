@@ -109,7 +109,7 @@ def test_another_sweep_never_overwrites_a_store(client, reference, tmp_path):
 
 
 def test_a_failed_point_is_recorded_and_the_rest_go_on(client, tmp_path, monkeypatch):
-    import rubsim.simulation.run as run
+    from rubsim.simulation import run
 
     real = run.simulate
 
