@@ -136,3 +136,26 @@ def test_a_killed_sweep_resumes_without_running_a_finished_point_again(tmp_path)
     # the points finished before the kill were not run again: their worker times are the same
     np.testing.assert_array_equal(after["wall_s"].values[finished],
                                   before["wall_s"].values[finished])
+
+
+def test_scheduler_address_runs_on_that_cluster(tmp_path):
+    import logging
+    import warnings
+
+    distributed = pytest.importorskip("distributed")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cluster = distributed.LocalCluster(n_workers=1, processes=False, threads_per_worker=1,
+                                           protocol="tcp://", dashboard_address=None,
+                                           silence_logs=logging.ERROR)
+    try:
+        res = runner.invoke(app, ["sweep", "two_disk", "--vary", "speed=2000,3000",
+                                  "--duration", "0.3", "--settle", "0.1", "--revolutions", "16",
+                                  "--out", str(tmp_path / "s.zarr"), "--scheduler",
+                                  cluster.scheduler_address, "--json"])
+        assert res.exit_code == 0, res.output
+        data = json.loads(res.stdout)
+        assert data["workers"] == 1 and data["run_now"] == 2 and data["failed"] == 0
+        assert len(cluster.workers) == 1  # the cluster is still there: the sweep did not own it
+    finally:
+        cluster.close()
