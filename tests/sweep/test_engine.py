@@ -175,3 +175,30 @@ def test_per_point_records_are_kept_and_named_in_the_dataset(client, tmp_path):
     # the record and the dataset agree: contact fraction of the settled window
     assert run.summary(SETTLE)["contact_fraction"] == pytest.approx(
         float(ds["contact_fraction"].sel(speed=4000.0)), rel=1e-6)
+
+
+def test_figures_show_what_the_dataset_holds(reference):
+    from collections import Counter
+
+    from matplotlib.figure import Figure
+
+    from rubsim.sweep.figures import bifurcation, regime_map, waterfall
+
+    ax = Figure().add_subplot()
+    regime_map(reference, ax=ax)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    counts = Counter(str(v) for v in reference["contact_regime"].values.ravel())
+    for name, n in counts.items():
+        assert f"{name.replace('_', ' ')} ({n})" in labels
+    ax = Figure().add_subplot()
+    bifurcation(reference, "speed", ax=ax)
+    first = reference["poincare"].isel({"contact.clearance": 0}).sel(axis="x")
+    (line,) = ax.get_lines()
+    assert len(line.get_xdata()) == int(np.isfinite(first.values).sum())
+    ax = Figure().add_subplot()
+    waterfall(reference, ax=ax)
+    assert ax.get_xlim() == (float(reference["frequency"][0]), float(reference["frequency"][-1]))
+    no_speed = reference.isel(speed=0).drop_vars("speed")
+    no_speed.attrs["varied"] = '["contact.clearance"]'
+    with pytest.raises(ValueError, match="grid over speed"):
+        waterfall(no_speed, ax=Figure().add_subplot())
