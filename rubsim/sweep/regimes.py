@@ -13,7 +13,8 @@ Two labels per point, each from the statistics window (after ``settle``):
    Jeffcott rotor runs near ``-sqrt((k + k_s) / m)`` (Black 1968, *J. Mech. Eng. Sci.*
    10(1); Choy & Padovan 1987, *J. Sound Vib.* 113(3)); else ``backward_whirl``.
 3. ``full_annular_rub`` -- forward whirl in contact at least ``FULL_CONTACT_FRACTION`` of the
-   time: the rotor rides round the seal (synchronous full rub, Black 1968).
+   time: the rotor rides round the seal (synchronous full rub, Black 1968; on a point or arc
+   seal, the rotor stays pressed against it).
 4. ``continuous_1x`` -- one contact event per revolution (``ONCE_PER_REV``, the study's
    band) in arcs of at most ``ONCE_PER_REV[1]`` events: the rotor touches once every turn.
 5. ``partial_rub`` -- any other contact: intermittent rub with ``contacts_per_rev`` events a
