@@ -1,12 +1,15 @@
 """Global matrices of the rotor-bearing-pedestal-housing system (seed paper eqs. 18-21).
 
-``assemble(rig, speed)`` returns sparse M, C(Omega), K(Omega) and G with the DOF map. The
-speed-independent parts (rotor, pedestals, housing) are built once per rig and cached; only
-the bearing coefficients and the speed-proportional terms change with speed.
+``assemble(rig, speed)`` is one loop over the rig's components (:meth:`Rig.components`, the
+interface of :mod:`rubsim.model.interface`): each gives its local matrices on the DOF it
+declares, and the DOF map places them (dropping constrained DOF). The speed-independent
+components are summed once per rig and cached; the speed-dependent ones (bearings) at every
+speed. ``C(Omega) = C + Omega G`` and ``K(Omega) = K + Omega K_circ``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -14,9 +17,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from rubsim.dofs import DofMap
-from rubsim.elements.rotor import assemble_rotor
-from rubsim.elements.shaft import internal_damping
-from rubsim.model.rig import Rig
+from rubsim.elements.shaft import DOF_PER_NODE, spin_operator
+from rubsim.model.interface import MATRIX_FIELDS, Component
+from rubsim.model.rig import Damping, Rig
 
 
 @dataclass(frozen=True)
@@ -43,62 +46,88 @@ class SystemMatrices:
     dofs: DofMap
 
 
-@dataclass(frozen=True)
-class _SpeedIndependent:
-    M: sp.csr_array
-    C0: sp.csr_array  # stationary damping: Rayleigh, internal, pedestals, housing
-    K0: sp.csr_array  # shaft, pedestals, housing
-    G: sp.csr_array
-    Kc: sp.csr_array  # circulatory stiffness per unit speed
-    dofs: DofMap
+def _with_rotor_damping(comp: Component, mats, damping: Damping | None) -> dict:
+    """The component's matrices with the rotor's Rayleigh and internal damping added."""
+    out = {name: getattr(mats, name) for name in MATRIX_FIELDS}
+    if damping is None or not getattr(comp, "rotor", False):
+        return out
+    extra = []
+    if damping.rayleigh_mass and out["M"] is not None:
+        extra.append(damping.rayleigh_mass * out["M"])
+    if damping.rayleigh_stiffness and out["K"] is not None:
+        extra.append(damping.rayleigh_stiffness * out["K"])
+    kb = out["K_bending"]
+    if kb is not None:  # internal damping eta K_b and its circulatory -Omega eta K_b S
+        c_int = damping.internal * kb
+        extra.append(c_int)
+        spin = spin_operator(kb.shape[0] // DOF_PER_NODE).toarray()
+        out["K_circ"] = -(c_int @ spin) + (0 if out["K_circ"] is None else out["K_circ"])
+    if extra:
+        out["C"] = sum(extra[1:], extra[0]) + (0 if out["C"] is None else out["C"])
+    return out
 
 
-def _embed(A: sp.spmatrix, n: int) -> sp.csr_array:
-    """Place an ``m x m`` matrix in the top-left corner of an ``n x n`` one."""
-    A = sp.coo_array(A)
-    return sp.csr_array((A.data, (A.row, A.col)), shape=(n, n))
+def assemble_components(
+    components: Iterable[Component],
+    dofs: DofMap,
+    speed: float = 0.0,
+    damping: Damping | None = None,
+) -> dict[str, sp.csr_array]:
+    """Sum the components' local matrices into global sparse ones (COO triplets -> CSR).
 
+    Parameters
+    ----------
+    components : iterable of Component
+    dofs : DofMap
+        Places each local DOF (constrained ones are dropped).
+    speed : float
+        Spin speed, rad/s, handed to each component's ``matrices``.
+    damping : Damping, optional
+        Rayleigh and internal damping of the rotor parts (``rotor = True``).
 
-def _diag_at(index: list[int], values: list[float], n: int) -> sp.csr_array:
-    return sp.csr_array((np.asarray(values, float), (index, index)), shape=(n, n))
+    Returns
+    -------
+    dict of scipy.sparse.csr_array
+        ``M, C, K, G, K_circ, K_bending`` (each ``dofs.size`` square).
+    """
+    triplets: dict[str, tuple[list, list, list]] = {n: ([], [], []) for n in MATRIX_FIELDS}
+    for comp in components:
+        idx = dofs.locate(comp.dof_keys())
+        keep = np.flatnonzero(idx >= 0)
+        if keep.size == 0:
+            continue
+        rows = np.repeat(idx[keep], keep.size)
+        cols = np.tile(idx[keep], keep.size)
+        mats = _with_rotor_damping(comp, comp.matrices(speed), damping)
+        for name, local in mats.items():
+            if local is None:
+                continue
+            r, c, v = triplets[name]
+            r.append(rows)
+            c.append(cols)
+            v.append(np.asarray(local, float)[np.ix_(keep, keep)].ravel())
+    n = dofs.size
+    out = {}
+    for name, (r, c, v) in triplets.items():
+        if not v:
+            out[name] = sp.csr_array((n, n))
+            continue
+        coo = sp.coo_array((np.concatenate(v), (np.concatenate(r), np.concatenate(c))), (n, n))
+        mat = sp.csr_array(coo)
+        mat.eliminate_zeros()
+        out[name] = mat
+    return out
 
 
 @lru_cache(maxsize=32)
-def _speed_independent(rig: Rig) -> _SpeedIndependent:
-    dofs = rig.dofs
-    n = dofs.size
-    rot = assemble_rotor(rig.n_nodes, rig.elements, rig.disks, rig.couplings)
-    M = _embed(rot.M, n)
-    K0 = _embed(rot.K, n)
-    G = _embed(rot.G, n)
-    damping = rig.damping
-    C_int, Kc_int = internal_damping(rot.K_bending, damping.internal)
-    C0 = _embed(C_int, n) + damping.rayleigh_mass * M + damping.rayleigh_stiffness * K0
-    if rot.C is not None:
-        C0 = C0 + _embed(rot.C, n)
-    Kc = _embed(Kc_int, n)
+def _speed_independent(rig: Rig) -> dict[str, sp.csr_array]:
+    fixed = [c for c in rig.components() if not c.speed_dependent]
+    return assemble_components(fixed, rig.dofs, 0.0, rig.damping)
 
-    idx, m, k, c = [], [], [], []
-    for p, ped in enumerate(rig.pedestals):
-        for d, kk, cc in (("x", ped.kx, ped.cx), ("y", ped.ky, ped.cy)):
-            idx.append(dofs.pedestal(p, d))
-            m.append(ped.mass)
-            k.append(kk)
-            c.append(cc)
-    if rig.housing is not None:
-        h = rig.housing
-        for j, d in enumerate(("x", "y", "z", "rx", "ry", "rz")):
-            idx.append(dofs.housing(d))
-            m.append(h.mass_diag[j])
-            k.append(h.stiffness_diag[j])
-            c.append(h.damping_diag[j])
-    if idx:
-        M = M + _diag_at(idx, m, n)
-        K0 = K0 + _diag_at(idx, k, n)
-        C0 = C0 + _diag_at(idx, c, n)
-    return _SpeedIndependent(
-        M=sp.csr_array(M), C0=sp.csr_array(C0), K0=sp.csr_array(K0), G=G, Kc=Kc, dofs=dofs
-    )
+
+def _speed_dependent(rig: Rig, speed: float) -> dict[str, sp.csr_array]:
+    moving = [c for c in rig.components() if c.speed_dependent]
+    return assemble_components(moving, rig.dofs, speed, rig.damping)
 
 
 def bearing_coupling(rig: Rig, speed: float) -> tuple[sp.csr_array, sp.csr_array]:
@@ -118,34 +147,8 @@ def bearing_coupling(rig: Rig, speed: float) -> tuple[sp.csr_array, sp.csr_array
     -------
     K_b, C_b : scipy.sparse.csr_array
     """
-    dofs = rig.dofs
-    n = dofs.size
-    rows, cols, kv, cv = [], [], [], []
-    p = 0
-    for i, b in enumerate(rig.bearings):
-        try:
-            Kb, Cb = b.model.coefficients(speed)
-        except ValueError as err:  # name the bearing and the speed in the one-line error
-            name = b.name or f"bearing{i + 1}"
-            raise ValueError(f"{name} at {speed * 30 / np.pi:.6g} rpm: {err}") from None
-        j = [dofs.rotor(b.node, "x"), dofs.rotor(b.node, "y")]
-        pairs = [(j, j, 1.0)]
-        if b.pedestal is not None:
-            f = [dofs.pedestal(p, "x"), dofs.pedestal(p, "y")]
-            pairs += [(f, f, 1.0), (j, f, -1.0), (f, j, -1.0)]
-            p += 1
-        for r_idx, c_idx, sign in pairs:
-            for a in range(2):
-                for bb in range(2):
-                    rows.append(r_idx[a])
-                    cols.append(c_idx[bb])
-                    kv.append(sign * Kb[a, bb])
-                    cv.append(sign * Cb[a, bb])
-    shape = (n, n)
-    return (
-        sp.csr_array((kv, (rows, cols)), shape=shape),
-        sp.csr_array((cv, (rows, cols)), shape=shape),
-    )
+    part = _speed_dependent(rig, speed)
+    return part["K"], part["C"]
 
 
 def assemble(rig: Rig, speed: float) -> SystemMatrices:
@@ -162,11 +165,13 @@ def assemble(rig: Rig, speed: float) -> SystemMatrices:
     SystemMatrices
     """
     base = _speed_independent(rig)
-    K_b, C_b = bearing_coupling(rig, speed)
-    C = base.C0 + speed * base.G + C_b
-    K = base.K0 + speed * base.Kc + K_b
+    moving = _speed_dependent(rig, speed)
+    C = base["C"] + speed * base["G"] + moving["C"] + speed * moving["G"]
+    K = base["K"] + speed * base["K_circ"] + moving["K"] + speed * moving["K_circ"]
+    M = base["M"] + moving["M"]
     return SystemMatrices(
-        M=base.M, C=sp.csr_array(C), K=sp.csr_array(K), G=base.G, speed=speed, dofs=base.dofs
+        M=sp.csr_array(M), C=sp.csr_array(C), K=sp.csr_array(K), G=base["G"], speed=speed,
+        dofs=rig.dofs,
     )
 
 
@@ -177,11 +182,4 @@ def gravity_vector(rig: Rig) -> np.ndarray:
     rigid translation in y (for beam elements this also gives the consistent end moments).
     """
     base = _speed_independent(rig)
-    dofs = base.dofs
-    e_y = np.zeros(dofs.size)
-    e_y[dofs.rotor_dofs("y")] = 1.0
-    for p in range(dofs.n_pedestals):
-        e_y[dofs.pedestal(p, "y")] = 1.0
-    if dofs.has_housing:
-        e_y[dofs.housing("y")] = 1.0
-    return -rig.gravity * (base.M @ e_y)
+    return -rig.gravity * (base["M"] @ rig.dofs.unit_translation("y"))

@@ -5,7 +5,6 @@
 
 from __future__ import annotations
 
-import math
 import tomllib
 import warnings
 from importlib import resources
@@ -16,7 +15,8 @@ from pydantic import ValidationError
 
 from rubsim.config import limits as lim
 from rubsim.config import schema as s
-from rubsim.elements.bearings import ConstantBearing, ShortJournalBearing, TabulatedBearing
+from rubsim.config.bearing_types import BEARING_TYPES
+from rubsim.elements.bearing_models import ConstantBearing
 from rubsim.elements.disk import disk_inertia_from_geometry
 from rubsim.model.components import (
     Coupling,
@@ -25,15 +25,17 @@ from rubsim.model.components import (
     Material,
     Pedestal,
     ShaftElement,
+    TorsionalInertia,
 )
 from rubsim.model.rig import BearingSupport, Contact, Damping, Rig, Unbalance
+from rubsim.model.statics import check_supported, support_reactions
 
-RPM = 2.0 * math.pi / 60.0
 #: Largest rig file read, bytes: a rig file is a page of text; a multi-megabyte one is a
 #: mistake (or an attack) and TOML parsing of it would be slow.
 MAX_RIG_FILE_BYTES = 4 * 1024 * 1024
-#: Tags pydantic puts in error locations of tagged unions (shaft sections); not field names.
-_UNION_TAGS = {"beam", "coupling"}
+#: Tags pydantic puts in error locations of tagged unions (shaft sections, bearing types);
+#: not field names.
+_UNION_TAGS = {"beam", "coupling", *BEARING_TYPES}
 
 
 class RigFileError(ValueError):
@@ -94,6 +96,8 @@ def _format(err: ValidationError, where: str) -> str:
     lines = []
     for e in err.errors():
         parts = [p for p in e["loc"] if p not in _UNION_TAGS]
+        if e["type"] == "bearing_type":  # the discriminator's error is about the type field
+            parts.append("type")
         loc = ".".join(str(p + 1) if isinstance(p, int) else str(p) for p in parts)
         msg = e["msg"].removeprefix("Value error, ")
         lines.append(f"{loc}: {msg}" if loc else msg)
@@ -151,6 +155,7 @@ def _node(ref: int | str, labels: dict[str, int]) -> int:
 
 def _shaft(spec: s.RigFile) -> tuple[list[ShaftElement], list[Coupling], np.ndarray]:
     mats = {m.name: Material(m.name, m.E, m.G, m.rho) for m in spec.materials}
+    massless = {n: Material(m.name, m.E, m.G, 0.0) for n, m in mats.items()}
     elements, couplings, z = [], [], [0.0]
     for sec in spec.shaft:
         if sec.type == "coupling":
@@ -168,7 +173,7 @@ def _shaft(spec: s.RigFile) -> tuple[list[ShaftElement], list[Coupling], np.ndar
                     length=le,
                     outer_diameter=sec.outer_diameter,
                     inner_diameter=sec.inner_diameter,
-                    material=mats[sec.material],
+                    material=(massless if sec.massless else mats)[sec.material],
                     shear_coefficient=sec.shear_coefficient,
                 )
             )
@@ -176,8 +181,10 @@ def _shaft(spec: s.RigFile) -> tuple[list[ShaftElement], list[Coupling], np.ndar
     return elements, couplings, np.array(z)
 
 
-def _disk(d: s.DiskSpec, labels: dict[str, int], spec: s.RigFile) -> Disk:
+def _disk(d: s.DiskSection, labels: dict[str, int], spec: s.RigFile) -> Disk | TorsionalInertia:
     node = _node(d.node, labels)
+    if d.kind == "torsion":
+        return TorsionalInertia(node, d.Ip, d.name)
     if d.mass is not None:
         return Disk(node, d.mass, d.Id, d.Ip)
     rho = d.density
@@ -189,26 +196,7 @@ def _disk(d: s.DiskSpec, labels: dict[str, int], spec: s.RigFile) -> Disk:
     return Disk(node, m, Id, Ip)
 
 
-def _bearing_model(b: s.BearingSpec, load: float):
-    if b.type == "constant":
-        return ConstantBearing(b.kxx, b.kxy, b.kyx, b.kyy, b.cxx, b.cxy, b.cyx, b.cyy)
-    if b.type == "table":
-        t = b.table
-        return TabulatedBearing(
-            np.asarray(t.speeds_rpm) * RPM,
-            *(np.asarray(getattr(t, c)) for c in s._COEFFS),
-            extrapolate=t.extrapolate,
-        )
-    return ShortJournalBearing(
-        diameter=b.diameter,
-        length=b.length,
-        radial_clearance=b.radial_clearance,
-        viscosity=b.viscosity,
-        load=load,
-    )
-
-
-def _housing(h: s.HousingSpec, seal_radius: float) -> Housing:
+def _housing(h: s.HousingSection, seal_radius: float) -> Housing:
     mass = np.array([h.mass] * 3 + list(h.inertia))
     if h.stiffness is not None:
         k, c = np.array(h.stiffness), np.array(h.damping)
@@ -227,12 +215,12 @@ def _field(where: str, build, *args):
         raise ValueError(f"{where}: {err}") from None
 
 
-def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
+def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
     if c.rotor_diameter is None:
         diameters = [e.outer_diameter for e in rig.elements if e.node in (node, node - 1)]
         if not diameters:
             raise ValueError(
-                f"contact.node: {rig.node_label(node)} has no shaft element (only a coupling); "
+                f"contact.node: node {node + 1} has no shaft element (only a coupling); "
                 "give contact.rotor_diameter"
             )
         radius, what = max(diameters) / 2, "shaft radius"
@@ -272,12 +260,49 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
     )
 
 
-def _check_massive_nodes(n_nodes: int, elements: list[ShaftElement], disks: tuple) -> None:
+def _check_torsion_nodes(spec: s.RigFile, elements: list[ShaftElement], labels: dict) -> None:
+    """A torsion-only inertia sits on a node joined only by couplings, alone: its lateral DOF
+    are held (by the inertia's own bearings), so nothing else may act on them."""
+    on_shaft = {e.node for e in elements} | {e.node + 1 for e in elements}
+    torsion = {_node(d.node, labels): i for i, d in enumerate(spec.disks) if d.kind == "torsion"}
+    for node, i in torsion.items():
+        where = f"disks.{i + 1}"
+        if node in on_shaft:
+            raise ValueError(
+                f"{where}: a kind = \"torsion\" inertia holds its node's lateral DOF, so it "
+                f"belongs on a node joined only by couplings; node {node + 1} is on the shaft"
+            )
+        others = [f"disks.{j + 1}" for j, d in enumerate(spec.disks)
+                  if j != i and _node(d.node, labels) == node]
+        others += [f"bearings.{j + 1}" for j, b in enumerate(spec.bearings)
+                   if _node(b.node, labels) == node]
+        others += [f"unbalance.{j + 1}" for j, u in enumerate(spec.unbalance)
+                   if _node(u.node, labels) == node]
+        if spec.contact is not None and _node(spec.contact.node, labels) == node:
+            others.append("contact")
+        if others:
+            raise ValueError(
+                f"{where}: node {node + 1} carries a torsion-only inertia (its lateral DOF are "
+                f"held), so {', '.join(others)} cannot act there"
+            )
+
+
+def _check_massive_nodes(
+    n_nodes: int, elements: list[ShaftElement], disks: tuple, inertias: tuple = ()
+) -> None:
     """A node joined only by couplings (massless springs) gets its mass from its disks: it
     needs m, Id and Ip > 0 there, or the mass matrix is singular (massless DOF)."""
     on_shaft = {e.node for e in elements} | {e.node + 1 for e in elements}
     for node in range(n_nodes):
         if node in on_shaft:
+            continue
+        held = [t for t in inertias if t.node == node]
+        if held:
+            if sum(t.Ip for t in held) < lim.MIN_DOF_INERTIA:
+                raise ValueError(
+                    f"disks: the torsion-only inertia on node {node + 1} needs Ip of at least "
+                    f"{lim.fmt(lim.MIN_DOF_INERTIA)} kg m^2 (else its DOF has no mass)"
+                )
             continue
         here = [(i, d) for i, d in enumerate(disks) if d.node == node]
         if not here:
@@ -304,8 +329,6 @@ def build_rig(spec: s.RigFile) -> Rig:
     ValueError
         Starting with the rig-file field at fault (``bearings.2.node: ...``).
     """
-    from rubsim.analysis.static import check_supported, support_reactions
-
     labels = {k: v - 1 for k, v in spec.labels.items()}
     elements, couplings, z = _shaft(spec)
     if z[-1] > lim.LENGTH.hi:
@@ -313,10 +336,13 @@ def build_rig(spec: s.RigFile) -> Rig:
             f"shaft: the sections add up to {lim.fmt(z[-1])} m, longer than "
             f"{lim.fmt(lim.LENGTH.hi)} m"
         )
-    disks = tuple(
+    parts = tuple(
         _field(f"disks.{i + 1}", _disk, d, labels, spec) for i, d in enumerate(spec.disks)
     )
-    _check_massive_nodes(len(z), elements, disks)
+    disks = tuple(p for p in parts if isinstance(p, Disk))
+    inertias = tuple(p for p in parts if isinstance(p, TorsionalInertia))
+    _check_torsion_nodes(spec, elements, labels)
+    _check_massive_nodes(len(z), elements, disks, inertias)
     pedestal = lambda p: None if p is None else Pedestal(p.mass, p.kx, p.ky, p.cx, p.cy)
     nodes = [_node(b.node, labels) for b in spec.bearings]
     for i, n in enumerate(nodes):
@@ -334,6 +360,7 @@ def build_rig(spec: s.RigFile) -> Rig:
         node_z=z,
         elements=tuple(elements),
         disks=disks,
+        inertias=inertias,
         couplings=tuple(couplings),
         bearings=rigid,
         labels=labels,
@@ -345,26 +372,26 @@ def build_rig(spec: s.RigFile) -> Rig:
         raise ValueError(
             f"bearings: {len(nodes)} given; the rotor needs at least two bearings to stand on"
         )
-    needs_load = [b.type == "short_journal" and b.load == "auto" for b in spec.bearings]
-    loads = support_reactions(rig) if any(needs_load) else np.zeros(len(nodes))
+    wanted = [BEARING_TYPES[b.type].static_load(b) for b in spec.bearings]
+    loads = support_reactions(rig) if "auto" in wanted else np.zeros(len(nodes))
     bearings = []
     for i, (n, b) in enumerate(zip(nodes, spec.bearings)):
-        load = loads[i] if b.load == "auto" else b.load
-        if b.type == "short_journal" and not load > 0:
+        load = loads[i] if wanted[i] == "auto" else wanted[i]
+        if wanted[i] is not None and not load > 0:
             raise ValueError(
                 f"bearings.{i + 1}.load: the static load from the weight is {load:.1f} N, not "
                 "positive (the rotor lifts off this bearing, or gravity is 0); give load "
                 "explicitly"
             )
         name = b.name or f"bearing{i + 1}"
-        model = _field(f"bearings.{i + 1}", _bearing_model, b, load)
+        model = _field(f"bearings.{i + 1}", BEARING_TYPES[b.type].build, b, load)
         bearings.append(BearingSupport(n, model, pedestal(b.pedestal), name))
     rig = rig.replace(bearings=tuple(bearings))
     check_supported(rig)
     contact = housing = None
     if spec.contact is not None:
         contact = _contact(spec.contact, _node(spec.contact.node, labels), rig)
-    if spec.housing is not None:
+    if spec.housing is not None:  # (a contact with stator = "rigid" has no housing)
         seal = contact.rotor_radius + contact.clearance if contact else 0.0
         housing = _field("housing", _housing, spec.housing, seal)
     d = spec.damping

@@ -5,7 +5,9 @@ Every physical field accepts a plain number in SI units or a string with an expl
 must be finite and within the plausible range of its kind (:mod:`rubsim.config.limits`);
 a bare number out of range is reported with the SI unit that was assumed. Nodes are
 numbered from 1 (as in the seed paper) or named by a label from ``[labels]``; integers are
-strict (``node = true`` or ``elements = 2.0`` are refused).
+strict (``node = true`` or ``elements = 2.0`` are refused). The field types are in
+:mod:`rubsim.config.fields`, the bearing types in :mod:`rubsim.config.bearing_types`.
+Class names end in ``Section`` (a table of the file), never a model class's name.
 """
 
 from __future__ import annotations
@@ -13,145 +15,50 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import (
-    AfterValidator,
-    BaseModel,
-    BeforeValidator,
-    ConfigDict,
-    Discriminator,
-    Field,
-    StrictInt,
-    Tag,
-    model_validator,
-)
+from pydantic import Discriminator, Field, StrictInt, Tag, model_validator
 
 from rubsim.config import limits as lim
-from rubsim.config.units import _UNITS, parse_quantity
+from rubsim.config.bearing_types import DEFAULT_BEARING_TYPE, bearing_union
+from rubsim.config.fields import (
+    Angle,
+    Bore,
+    Clearance,
+    DampingValue,
+    Density,
+    Diameter,
+    Elements,
+    FrequencyHz,
+    Friction,
+    Gravity,
+    HousingDamping6,
+    HousingInertia,
+    HousingStiffness6,
+    Inertia,
+    Length,
+    Mass,
+    Modulus,
+    NodeRef,
+    Offset,
+    RatioOrSix,
+    RayleighMass,
+    RayleighStiffness,
+    ShearCoefficient,
+    Stiffness,
+    Strict,
+    Thickness,
+    TorsionalDamping,
+    TorsionalStiffness,
+    UnbalanceValue,
+    Velocity,
+)
 
 
-def _is_bare(raw) -> bool:
-    """A number, or a string without a unit: read as SI."""
-    return not isinstance(raw, str) or len(raw.strip().split(None, 1)) < 2
-
-
-def _suggestion(raw, value: float, limit: lim.Limit) -> str:
-    """For a bare number out of range, the unit that was assumed and one that would fit."""
-    if not _is_bare(raw) or not limit.hint or limit.hint not in _UNITS:
-        return ""
-    scaled = value * _UNITS[limit.hint][1]
-    if not limit.lo <= scaled <= limit.hi:
-        return ""
-    return f"; bare numbers are SI ({limit.unit}): write \"{lim.fmt(value)} {limit.hint}\"?"
-
-
-def _q(dimension: str | None, limit: lim.Limit):
-    """Parse a rig-file quantity to SI and check it is finite and within ``limit``.
-
-    ``dimension`` None is a pure number (no unit accepted).
-    """
-
-    def parse(raw):
-        if raw is None:
-            return raw
-        # pydantic turns ValueError (not TypeError) into a field error
-        if isinstance(raw, bool):
-            raise ValueError(f"expected a {limit.what}, got a boolean")  # noqa: TRY004
-        if not isinstance(raw, (int, float, str)):
-            raise ValueError(f"expected a {limit.what}, got {type(raw).__name__} {raw!r}")  # noqa: TRY004
-        if dimension is None and not _is_bare(raw):
-            raise ValueError(f"expected a plain number ({limit.what}), got {raw!r}")
-        value = parse_quantity(raw, dimension or "number")
-        why = limit.problem(value)
-        if why is not None:
-            raise ValueError(why + _suggestion(raw, value, limit))
-        return value
-
-    return BeforeValidator(parse)
-
-
-def _node_ref(raw):
-    if isinstance(raw, bool) or not isinstance(raw, (int, str)):
-        raise ValueError(f"expected a node number (1, 2, ...) or a label, got {raw!r}")  # noqa: TRY004
-    return raw
-
-
-# One type per kind of field; the ranges are in rubsim.config.limits (one place).
-Length = Annotated[float, _q("length", lim.LENGTH)]
-Diameter = Annotated[float, _q("length", lim.DIAMETER)]
-Bore = Annotated[float, _q("length", lim.BORE)]
-Thickness = Annotated[float, _q("length", lim.THICKNESS)]
-Offset = Annotated[float, _q("length", lim.OFFSET)]
-Clearance = Annotated[float, _q("length", lim.CLEARANCE)]
-BearingClearance = Annotated[float, _q("length", lim.BEARING_CLEARANCE)]
-Mass = Annotated[float, _q("mass", lim.MASS)]
-Inertia = Annotated[float, _q("inertia", lim.INERTIA)]
-HousingInertia = Annotated[float, _q("inertia", lim.HOUSING_INERTIA)]
-Modulus = Annotated[float, _q("pressure", lim.MODULUS)]
-Density = Annotated[float, _q("density", lim.DENSITY)]
-Load = Annotated[float, _q("force", lim.LOAD)]
-Stiffness = Annotated[float, _q("stiffness", lim.STIFFNESS)]
-def _zero_or_support(value: float) -> float:
-    if 0 < value < lim.STIFFNESS.lo:
-        raise ValueError(
-            f"a direct stiffness is 0 (no support) or at least {lim.fmt(lim.STIFFNESS.lo)} N/m, "
-            f"got {lim.fmt(value)} N/m"
-        )
-    return value
-
-
-DirectStiffness = Annotated[
-    float, _q("stiffness", lim.DIRECT_STIFFNESS), AfterValidator(_zero_or_support)
-]
-CrossStiffness = Annotated[float, _q("stiffness", lim.CROSS_STIFFNESS)]
-Damping = Annotated[float, _q("damping", lim.DAMPING)]
-CrossDamping = Annotated[float, _q("damping", lim.CROSS_DAMPING)]
-Viscosity = Annotated[float, _q("viscosity", lim.VISCOSITY)]
-Unbalance = Annotated[float, _q("unbalance", lim.UNBALANCE)]
-Angle = Annotated[float, _q("angle", lim.ANGLE)]
-Velocity = Annotated[float, _q("velocity", lim.REGULARISATION_VELOCITY)]
-TorsionalStiffness = Annotated[float, _q("torsional_stiffness", lim.ANGULAR_STIFFNESS)]
-TorsionalDamping = Annotated[float, _q("torsional_damping", lim.ANGULAR_DAMPING)]
-FrequencyHz = Annotated[float, _q("frequency", lim.FREQUENCY_HZ)]
-HousingStiffness = Annotated[float, _q(None, lim.HOUSING_STIFFNESS)]
-HousingDamping = Annotated[float, _q(None, lim.HOUSING_DAMPING)]
-DampingRatio = Annotated[float, _q(None, lim.DAMPING_RATIO)]
-Friction = Annotated[float, _q(None, lim.FRICTION)]
-ShearCoefficient = Annotated[float, _q(None, lim.SHEAR_COEFFICIENT)]
-SpeedRpm = Annotated[float, _q(None, lim.SPEED_RPM)]
-RayleighMass = Annotated[float, _q(None, lim.RAYLEIGH_MASS)]
-RayleighStiffness = Annotated[float, _q(None, lim.RAYLEIGH_STIFFNESS)]
-Gravity = Annotated[float, _q(None, lim.GRAVITY)]
-NodeRef = Annotated[StrictInt | str, BeforeValidator(_node_ref)]
-
-
-def _load_or_auto(raw):
-    return raw if raw == "auto" else _q("force", lim.LOAD).func(raw)
-
-
-def _ratio_or_six(raw):
-    one = _q(None, lim.DAMPING_RATIO).func
-    if isinstance(raw, list):
-        if len(raw) != 6:
-            raise ValueError(f"give one damping ratio or six (one per DOF), got {len(raw)}")
-        return [one(z) for z in raw]
-    return one(raw)
-
-
-LoadOrAuto = Annotated[float | Literal["auto"], BeforeValidator(_load_or_auto)]
-RatioOrSix = Annotated[float | list[float], BeforeValidator(_ratio_or_six)]
-Elements = Annotated[StrictInt, Field(ge=lim.ELEMENTS[0], le=lim.ELEMENTS[1])]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class RigInfo(_Strict):
+class RigInfo(Strict):
     name: str
     description: str = ""
 
 
-class MaterialSpec(_Strict):
+class MaterialSection(Strict):
     name: str
     E: Modulus
     G: Modulus
@@ -166,7 +73,7 @@ class MaterialSpec(_Strict):
         return self
 
 
-class ShaftSection(_Strict):
+class ShaftSection(Strict):
     type: Literal["beam"] = "beam"
     length: Length
     outer_diameter: Diameter
@@ -174,6 +81,9 @@ class ShaftSection(_Strict):
     material: str
     elements: Elements = 1
     shear_coefficient: ShearCoefficient | None = None
+    #: A massless shaft (stiffness only): its mass, rotary inertia and gyroscopic terms are
+    #: left out, so the rotor's inertia is that of its disks (point masses).
+    massless: bool = False
 
     @model_validator(mode="after")
     def _bore(self):
@@ -182,7 +92,7 @@ class ShaftSection(_Strict):
         return self
 
 
-class CouplingSection(_Strict):
+class CouplingSection(Strict):
     """A massless flexible coupling in the shaft line (one 'element' between two nodes)."""
 
     type: Literal["coupling"]
@@ -205,10 +115,10 @@ Section = Annotated[
 ]
 
 
-class DiskSpec(_Strict):
+class DiskSection(Strict):
     node: NodeRef
     name: str = ""
-    kind: Literal["disk", "drive"] = "disk"
+    kind: Literal["disk", "drive", "torsion"] = "disk"
     mass: Mass | None = None
     Id: Inertia | None = None
     Ip: Inertia | None = None
@@ -220,6 +130,15 @@ class DiskSpec(_Strict):
 
     @model_validator(mode="after")
     def _one_way(self):
+        if self.kind == "torsion":
+            given = [f for f in ("mass", "Id", "outer_diameter", "thickness", "density",
+                                 "material") if getattr(self, f) is not None]
+            if self.Ip is None or given:
+                raise ValueError(
+                    "a kind = \"torsion\" inertia (a motor rotor on its own bearings) is given "
+                    "by Ip alone" + (f", not {', '.join(given)}" if given else "")
+                )
+            return self
         direct = self.mass is not None
         geom = self.outer_diameter is not None or self.thickness is not None
         if direct == geom:
@@ -251,91 +170,20 @@ class DiskSpec(_Strict):
         return self
 
 
-class PedestalSpec(_Strict):
-    mass: Mass
-    kx: Stiffness
-    ky: Stiffness
-    cx: Damping = 0.0
-    cy: Damping = 0.0
+#: A ``[[bearings]]`` table: one of the registered bearing types, by its ``type``
+#: (default ``"short_journal"``); see :mod:`rubsim.config.bearing_types`.
+BearingSection = bearing_union()
+DEFAULT_BEARING = DEFAULT_BEARING_TYPE
 
 
-_COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
+class HousingSection(Strict):
+    """The seal-ring housing: mass and inertias, and its diagonal stiffness and damping (N/m and
+    N m/rad; N s/m and N m s/rad, units accepted) or damped natural frequencies."""
 
-
-class BearingTable(_Strict):
-    speeds_rpm: list[SpeedRpm]
-    kxx: list[DirectStiffness]
-    kxy: list[CrossStiffness]
-    kyx: list[CrossStiffness]
-    kyy: list[DirectStiffness]
-    cxx: list[Damping]
-    cxy: list[CrossDamping]
-    cyx: list[CrossDamping]
-    cyy: list[Damping]
-    extrapolate: Literal["error", "hold"] = "error"
-
-    @model_validator(mode="after")
-    def _shape(self):
-        n = len(self.speeds_rpm)
-        if n < 2:
-            raise ValueError("a bearing table needs at least two speeds")
-        if any(b <= a for a, b in zip(self.speeds_rpm, self.speeds_rpm[1:])):
-            raise ValueError("speeds_rpm must be strictly increasing")
-        for name in _COEFFS:
-            if len(getattr(self, name)) != n:
-                raise ValueError(f"{name} has {len(getattr(self, name))} values, expected {n}")
-        return self
-
-
-class BearingSpec(_Strict):
-    node: NodeRef
-    name: str = ""
-    type: Literal["constant", "table", "short_journal"] = "short_journal"
-    # constant
-    kxx: DirectStiffness = 0.0
-    kxy: CrossStiffness = 0.0
-    kyx: CrossStiffness = 0.0
-    kyy: DirectStiffness = 0.0
-    cxx: Damping = 0.0
-    cxy: CrossDamping = 0.0
-    cyx: CrossDamping = 0.0
-    cyy: Damping = 0.0
-    # table
-    table: BearingTable | None = None
-    # short journal
-    diameter: Diameter | None = None
-    length: Length | None = None
-    radial_clearance: BearingClearance | None = None
-    viscosity: Viscosity | None = None
-    load: LoadOrAuto = "auto"
-    pedestal: PedestalSpec | None = None
-
-    @model_validator(mode="after")
-    def _complete(self):
-        if self.type == "table" and self.table is None:
-            raise ValueError("a bearing of type 'table' needs a [bearings.table]")
-        if self.type == "short_journal":
-            missing = [
-                f
-                for f in ("diameter", "length", "radial_clearance", "viscosity")
-                if getattr(self, f) is None
-            ]
-            if missing:
-                raise ValueError(f"a short_journal bearing needs {', '.join(missing)}")
-            if self.radial_clearance >= 0.1 * self.diameter / 2:
-                raise ValueError(
-                    f"radial_clearance {lim.fmt(self.radial_clearance)} m is not below a tenth of "
-                    f"the journal radius ({lim.fmt(self.diameter / 2)} m): an oil film has "
-                    "c/R of about 1e-3; bare numbers are SI metres (write \"70 um\"?)"
-                )
-        return self
-
-
-class HousingSpec(_Strict):
     mass: Mass
     inertia: Annotated[list[HousingInertia], Field(min_length=3, max_length=3)]
-    stiffness: Annotated[list[HousingStiffness], Field(min_length=6, max_length=6)] | None = None
-    damping: Annotated[list[HousingDamping], Field(min_length=6, max_length=6)] | None = None
+    stiffness: HousingStiffness6 | None = None
+    damping: HousingDamping6 | None = None
     damped_frequencies_hz: (
         Annotated[list[FrequencyHz], Field(min_length=6, max_length=6)] | None
     ) = None
@@ -352,14 +200,15 @@ class HousingSpec(_Strict):
         return self
 
 
-class ContactSpec(_Strict):
+class ContactSection(Strict):
     """The rub contact: seal geometry, placement and law.
 
     The seal centre sits at ``offset`` (x, y) from ``reference``, both taken at static
     equilibrium (see docs/seal.md): ``"static"``, the rotor's static position at the seal
     node (the default: the gap is ``clearance`` in every direction at rest), or
     ``"bearing_line"``, the straight line through the bearing centres. A clearance <= 0 is a
-    preload (the seal interferes with the rotor at rest).
+    preload (the seal interferes with the rotor at rest). ``stator = "rigid"`` rubs on a
+    fixed, rigid stator (no ``[housing]``); the default ``"housing"`` on the seal ring.
     """
 
     node: NodeRef
@@ -369,11 +218,12 @@ class ContactSpec(_Strict):
     friction: Friction = 0.3
     direction: Angle = 0.0
     arc: Annotated[list[Angle], Field(min_length=2, max_length=2)] = [-math.pi, math.pi]
-    damping: Damping = 0.0
+    damping: DampingValue = 0.0
     rotor_diameter: Diameter | None = None
     regularisation_velocity: Velocity = 1e-3
     reference: Literal["static", "bearing_line"] = "static"
     offset: Annotated[list[Offset], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+    stator: Literal["housing", "rigid"] = "housing"
 
     @model_validator(mode="after")
     def _arc(self):
@@ -388,7 +238,7 @@ class ContactSpec(_Strict):
         return self
 
 
-class StaticSpec(_Strict):
+class StaticSection(Strict):
     """How the rotor carries its weight (the static state the dynamics start from).
 
     ``"film_equilibrium"``: each journal sits at its oil-film equilibrium and the weight is
@@ -399,32 +249,32 @@ class StaticSpec(_Strict):
     state: Literal["film_equilibrium", "linearised"] = "film_equilibrium"
 
 
-class UnbalanceSpec(_Strict):
+class UnbalanceSection(Strict):
     node: NodeRef
-    me: Unbalance
+    me: UnbalanceValue
     phase: Angle = 0.0
 
 
-class DampingSpec(_Strict):
+class DampingSection(Strict):
     rayleigh_mass: RayleighMass = 0.0
     rayleigh_stiffness: RayleighStiffness = 0.0
     internal: RayleighStiffness = 0.0
 
 
-class RigFile(_Strict):
+class RigFile(Strict):
     """The whole rig file."""
 
     rig: RigInfo
-    materials: Annotated[list[MaterialSpec], Field(min_length=1)]
+    materials: Annotated[list[MaterialSection], Field(min_length=1)]
     shaft: Annotated[list[Section], Field(min_length=1)]
     labels: dict[str, Annotated[StrictInt, Field(ge=1)]] = {}
-    disks: list[DiskSpec] = []
-    bearings: list[BearingSpec] = []
-    housing: HousingSpec | None = None
-    contact: ContactSpec | None = None
-    unbalance: list[UnbalanceSpec] = []
-    damping: DampingSpec = DampingSpec()
-    static: StaticSpec = StaticSpec()
+    disks: list[DiskSection] = []
+    bearings: list[BearingSection] = []
+    housing: HousingSection | None = None
+    contact: ContactSection | None = None
+    unbalance: list[UnbalanceSection] = []
+    damping: DampingSection = DampingSection()
+    static: StaticSection = StaticSection()
     gravity: Gravity = 9.81
     notes: dict[str, str] = {}
 
@@ -453,6 +303,15 @@ class RigFile(_Strict):
                 raise ValueError(f"{where} = {ref!r} is not a label in [labels]")
             if isinstance(ref, int) and not 1 <= ref <= n_nodes:
                 raise ValueError(f"{where} = {ref}: the shaft has nodes 1..{n_nodes}")
-        if self.contact is not None and self.housing is None:
-            raise ValueError("a contact needs a [housing] (the seal-ring holder)")
+        if self.contact is not None:
+            if self.contact.stator == "housing" and self.housing is None:
+                raise ValueError(
+                    "a contact needs a [housing] (the seal-ring holder), or contact.stator = "
+                    "\"rigid\" to rub on a fixed, rigid stator"
+                )
+            if self.contact.stator == "rigid" and self.housing is not None:
+                raise ValueError(
+                    "contact.stator = \"rigid\" rubs on a fixed stator: remove the [housing] "
+                    "or say stator = \"housing\""
+                )
         return self

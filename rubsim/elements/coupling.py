@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from rubsim.model.components import Coupling
+from rubsim.dofs import ROTOR_DOF
 
-_X, _Y, _RX, _RY, _RZ = range(5)
+if TYPE_CHECKING:
+    from rubsim.model.components import Coupling
 
 
 def coupling_matrices(coupling: Coupling) -> tuple[np.ndarray, np.ndarray]:
@@ -25,18 +28,20 @@ def coupling_matrices(coupling: Coupling) -> tuple[np.ndarray, np.ndarray]:
     K, C : numpy.ndarray
         N/m, N m/rad; N m s/rad (torsion only).
     """
-    K = np.zeros((10, 10))
-    C = np.zeros((10, 10))
+    n = len(ROTOR_DOF)
+    K = np.zeros((2 * n, 2 * n))
+    C = np.zeros((2 * n, 2 * n))
     springs = {
-        _X: coupling.lateral_stiffness,
-        _Y: coupling.lateral_stiffness,
-        _RX: coupling.bending_stiffness,
-        _RY: coupling.bending_stiffness,
-        _RZ: coupling.torsional_stiffness,
+        "x": coupling.lateral_stiffness,
+        "y": coupling.lateral_stiffness,
+        "rx": coupling.bending_stiffness,
+        "ry": coupling.bending_stiffness,
+        "rz": coupling.torsional_stiffness,
     }
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
-    for dof, k in springs.items():
-        idx = np.ix_([dof, 5 + dof], [dof, 5 + dof])
-        K[idx] += k * pair
-    C[np.ix_([_RZ, 5 + _RZ], [_RZ, 5 + _RZ])] += coupling.torsional_damping * pair
+    for name, k in springs.items():
+        dof = ROTOR_DOF.index(name)
+        K[np.ix_([dof, n + dof], [dof, n + dof])] += k * pair
+    rz = ROTOR_DOF.index("rz")
+    C[np.ix_([rz, n + rz], [rz, n + rz])] += coupling.torsional_damping * pair
     return K, C

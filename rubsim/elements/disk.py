@@ -11,11 +11,16 @@ With the spin axis tilted to ``n = (ry, -rx, 1)``, the angular momentum is
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from rubsim.model.components import Disk
+from rubsim.dofs import ROTOR_DOF
 
-_RX, _RY = 2, 3
+if TYPE_CHECKING:
+    from rubsim.model.components import Disk
+
+_RX, _RY = ROTOR_DOF.index("rx"), ROTOR_DOF.index("ry")
 
 
 def disk_inertia_from_geometry(
@@ -68,7 +73,8 @@ def disk_matrices(disk: Disk) -> tuple[np.ndarray, np.ndarray]:
     G : numpy.ndarray
         Skew-symmetric, ``G[rx, ry] = Ip``, ``G[ry, rx] = -Ip``, shape (5, 5).
     """
-    mass = np.diag([disk.mass, disk.mass, disk.Id, disk.Id, disk.Ip])
-    gyro = np.zeros((5, 5))
+    inertia = {"x": disk.mass, "y": disk.mass, "rx": disk.Id, "ry": disk.Id, "rz": disk.Ip}
+    mass = np.diag([inertia[d] for d in ROTOR_DOF])
+    gyro = np.zeros_like(mass)
     gyro[_RX, _RY], gyro[_RY, _RX] = disk.Ip, -disk.Ip
     return mass, gyro

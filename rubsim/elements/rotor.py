@@ -1,24 +1,22 @@
-"""Assembly of the rotor-only matrices (shaft elements and disks).
+"""Assembly of the rotor-only matrices (shaft elements, disks and couplings).
 
-The global index of DOF ``k`` (order x, y, rx, ry, rz) of rotor node ``i`` is ``5 i + k``.
+The rotor parts are components (:mod:`rubsim.model.interface`); this sums them on the rotor
+DOF alone with :func:`rubsim.assembly.assemble_components` (the DOF map of the rotor nodes).
 Bearings, pedestals and the housing are added by the system assembly (``rubsim.assembly``).
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import numpy as np
 import scipy.sparse as sp
 
-from rubsim.elements.coupling import coupling_matrices
-from rubsim.elements.disk import disk_matrices
-from rubsim.elements.shaft import DOF_PER_NODE, ShaftElementMatrices, shaft_element_matrices
-from rubsim.model.components import Coupling, Disk, ShaftElement
+from rubsim.dofs import DofMap
 
-_FIELDS = ("M", "K", "K_bending", "G")
+if TYPE_CHECKING:
+    from rubsim.model.components import Coupling, Disk, ShaftElement
 
 
 @dataclass(frozen=True)
@@ -49,36 +47,6 @@ class RotorMatrices:
     C: sp.csr_array | None = None
 
 
-def _element_stacks(elements: Sequence[ShaftElement]) -> dict[str, np.ndarray]:
-    """Element matrices stacked as (n_elements, 10, 10), computed once per distinct section."""
-    cache: dict[ShaftElement, ShaftElementMatrices] = {}
-    stacks: dict[str, list[np.ndarray]] = {name: [] for name in _FIELDS}
-    for element in elements:
-        key = dataclasses.replace(element, node=0)
-        if key not in cache:
-            cache[key] = shaft_element_matrices(key)
-        for name in _FIELDS:
-            stacks[name].append(getattr(cache[key], name))
-    return {name: np.asarray(mats).reshape(-1, 10, 10) for name, mats in stacks.items()}
-
-
-def _disk_stacks(disks: Sequence[Disk]) -> dict[str, np.ndarray]:
-    """Disk matrices stacked as (n_disks, 5, 5); disks add no stiffness."""
-    pairs = [disk_matrices(d) for d in disks]
-    mass = np.asarray([p[0] for p in pairs]).reshape(-1, 5, 5)
-    gyro = np.asarray([p[1] for p in pairs]).reshape(-1, 5, 5)
-    zero = np.zeros_like(mass)
-    return {"M": mass, "K": zero, "K_bending": zero, "G": gyro}
-
-
-def _block_indices(first_nodes: np.ndarray, n_dof: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column index arrays (n_blocks, n_dof, n_dof) of blocks starting at given nodes."""
-    idx = DOF_PER_NODE * first_nodes[:, None] + np.arange(n_dof)[None, :]
-    rows = np.broadcast_to(idx[:, :, None], (idx.shape[0], n_dof, n_dof))
-    cols = np.broadcast_to(idx[:, None, :], (idx.shape[0], n_dof, n_dof))
-    return rows, cols
-
-
 def _check_nodes(
     n_nodes: int,
     elements: Sequence[ShaftElement],
@@ -91,16 +59,6 @@ def _check_nodes(
     bad += [d for d in disks if not 0 <= d.node < n_nodes]
     if bad:
         raise ValueError(f"components outside nodes 0..{n_nodes - 1}: {bad}")
-
-
-def _add_couplings(out: dict, couplings: Sequence[Coupling], size: int) -> None:
-    """Add the couplings' springs to K and their damping as ``C`` (massless, no gyroscopics)."""
-    pairs = [coupling_matrices(c) for c in couplings]
-    rows, cols = _block_indices(np.array([c.node for c in couplings], dtype=int), 10)
-    for name, k in (("K", 0), ("C", 1)):
-        data = np.concatenate([p[k].ravel() for p in pairs])
-        mat = sp.csr_array(sp.coo_array((data, (rows.ravel(), cols.ravel())), shape=(size, size)))
-        out[name] = mat if name == "C" else sp.csr_array(out["K"] + mat)
 
 
 def assemble_rotor(
@@ -126,18 +84,11 @@ def assemble_rotor(
     -------
     RotorMatrices
     """
+    from rubsim.assembly import assemble_components
+
     _check_nodes(n_nodes, elements, disks, couplings)
-    size = DOF_PER_NODE * n_nodes
-    el, dk = _element_stacks(elements), _disk_stacks(disks)
-    el_rows, el_cols = _block_indices(np.array([e.node for e in elements], dtype=int), 10)
-    dk_rows, dk_cols = _block_indices(np.array([d.node for d in disks], dtype=int), 5)
-    rows = np.concatenate([el_rows.ravel(), dk_rows.ravel()])
-    cols = np.concatenate([el_cols.ravel(), dk_cols.ravel()])
-    out = {}
-    for name in _FIELDS:
-        data = np.concatenate([el[name].ravel(), dk[name].ravel()])
-        out[name] = sp.csr_array(sp.coo_array((data, (rows, cols)), shape=(size, size)))
-        out[name].eliminate_zeros()
-    if couplings:
-        _add_couplings(out, couplings, size)
-    return RotorMatrices(n_nodes=n_nodes, **out)
+    mats = assemble_components([*elements, *disks, *couplings], DofMap(n_nodes=n_nodes))
+    return RotorMatrices(
+        M=mats["M"], K=mats["K"], K_bending=mats["K_bending"], G=mats["G"], n_nodes=n_nodes,
+        C=mats["C"] if couplings else None,
+    )

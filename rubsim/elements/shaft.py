@@ -23,21 +23,29 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 import scipy.sparse as sp
 
-from rubsim.model.components import ShaftElement
+from rubsim.dofs import ROTOR_DOF
 
-#: Number of DOF per rotor node and their names, in local order.
-DOF_PER_NODE = 5
-DOF_NAMES = ("x", "y", "rx", "ry", "rz")
+if TYPE_CHECKING:
+    from rubsim.model.components import ShaftElement
+
+#: Number of DOF per rotor node (their names: ``rubsim.dofs.ROTOR_DOF``).
+DOF_PER_NODE = len(ROTOR_DOF)
+
+def _local(*names: str) -> np.ndarray:
+    """Local indices of some node DOF at both element ends, ``[a1, b1, a2, b2]``."""
+    ends = [ROTOR_DOF.index(n) + DOF_PER_NODE * end for end in (0, 1) for n in names]
+    return np.array(ends)
+
 
 # Local indices of each plane's planar DOF [w1, phi1, w2, phi2] in the 10-DOF element.
-_XZ_PLANE = np.array([0, 3, 5, 8])  # (x, ry): phi = +du/dz = ry
-_YZ_PLANE = np.array([1, 2, 6, 7])  # (y, rx): phi = +dv/dz = -rx
-_TORSION = np.array([4, 9])
+_XZ_PLANE = _local("x", "ry")  # (x, ry): phi = +du/dz = ry
+_YZ_PLANE = _local("y", "rx")  # (y, rx): phi = +dv/dz = -rx
+_TORSION = _local("rz")
 # Sign of each planar DOF in terms of the element DOF (phi = -rx in the y-z plane).
 _YZ_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 
@@ -298,8 +306,9 @@ def node_spin_operator() -> np.ndarray:
         S, shape (5, 5), skew-symmetric.
     """
     s = np.zeros((DOF_PER_NODE, DOF_PER_NODE))
-    s[1, 0], s[0, 1] = 1.0, -1.0
-    s[3, 2], s[2, 3] = 1.0, -1.0
+    for a, b in (("x", "y"), ("rx", "ry")):  # (a, b) -> (-b, a): a turn about +z
+        i, j = ROTOR_DOF.index(a), ROTOR_DOF.index(b)
+        s[j, i], s[i, j] = 1.0, -1.0
     return s
 
 

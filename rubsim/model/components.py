@@ -1,14 +1,24 @@
 """Plain data for the parts of a rotor system, in SI units.
 
 Node indices here are 0-based; rig files number nodes from 1 (as the seed paper does) and the
-loader converts. Axis convention: ``docs/conventions.md``.
+loader converts. Axis convention: ``docs/conventions.md``. Each part is a component
+(:mod:`rubsim.model.interface`): it declares its DOF and gives its matrices; the formulas are
+in :mod:`rubsim.elements`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from typing import ClassVar
 
 import numpy as np
+
+from rubsim.dofs import HOUSING_DOF, DofKey, node_keys
+from rubsim.elements.coupling import coupling_matrices
+from rubsim.elements.disk import disk_matrices
+from rubsim.elements.shaft import shaft_element_matrices
+from rubsim.model.interface import ComponentMatrices
 
 
 @dataclass(frozen=True)
@@ -62,6 +72,24 @@ class ShaftElement:
     material: Material
     shear_coefficient: float | None = None
 
+    speed_dependent: ClassVar[bool] = False
+    rotor: ClassVar[bool] = True
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """The five DOF of both end nodes (``[x1, ..., rz1, x2, ..., rz2]``)."""
+        return node_keys(self.node) + node_keys(self.node + 1)
+
+    def matrices(self, speed: float = 0.0) -> ComponentMatrices:
+        """Timoshenko beam matrices (:func:`rubsim.elements.shaft.shaft_element_matrices`)."""
+        m = _section_matrices(replace(self, node=0))
+        return ComponentMatrices(M=m.M, K=m.K, G=m.G, K_bending=m.K_bending)
+
+
+@lru_cache(maxsize=1024)
+def _section_matrices(element: ShaftElement):
+    """Element matrices, computed once per distinct section (the node does not enter)."""
+    return shaft_element_matrices(element)
+
 
 @dataclass(frozen=True)
 class Disk:
@@ -84,6 +112,18 @@ class Disk:
     Id: float
     Ip: float
 
+    speed_dependent: ClassVar[bool] = False
+    rotor: ClassVar[bool] = True
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """The five DOF of its node."""
+        return node_keys(self.node)
+
+    def matrices(self, speed: float = 0.0) -> ComponentMatrices:
+        """``diag(m, m, Id, Id, Ip)`` and the gyroscopic block (:mod:`rubsim.elements.disk`)."""
+        M, G = disk_matrices(self)
+        return ComponentMatrices(M=M, G=G)
+
 
 @dataclass(frozen=True)
 class Pedestal:
@@ -104,6 +144,14 @@ class Pedestal:
     ky: float
     cx: float = 0.0
     cy: float = 0.0
+
+    def matrices(self) -> ComponentMatrices:
+        """Diagonal mass, damping and stiffness to ground on ``(x, y)``."""
+        return ComponentMatrices(
+            M=np.diag([self.mass, self.mass]),
+            C=np.diag([self.cx, self.cy]),
+            K=np.diag([self.kx, self.ky]),
+        )
 
 
 @dataclass(frozen=True)
@@ -128,6 +176,19 @@ class Housing:
     stiffness_diag: np.ndarray
     contact_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     seal_radius: float = 0.0
+
+    speed_dependent: ClassVar[bool] = False
+    rotor: ClassVar[bool] = False
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """Its six DOF, ``x, y, z, rx, ry, rz``."""
+        return tuple(("housing", 0, d) for d in HOUSING_DOF)
+
+    def matrices(self, speed: float = 0.0) -> ComponentMatrices:
+        """Diagonal mass, damping and stiffness to ground."""
+        return ComponentMatrices(
+            M=np.diag(self.mass_diag), C=np.diag(self.damping_diag), K=np.diag(self.stiffness_diag)
+        )
 
 
 @dataclass(frozen=True)
@@ -160,3 +221,53 @@ class Coupling:
     lateral_stiffness: float
     bending_stiffness: float
     torsional_damping: float = 0.0
+
+    speed_dependent: ClassVar[bool] = False
+    rotor: ClassVar[bool] = True
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """The five DOF of both flange nodes."""
+        return node_keys(self.node) + node_keys(self.node + 1)
+
+    def matrices(self, speed: float = 0.0) -> ComponentMatrices:
+        """Difference springs and torsional damping (:mod:`rubsim.elements.coupling`)."""
+        K, C = coupling_matrices(self)
+        return ComponentMatrices(K=K, C=C)
+
+
+@dataclass(frozen=True)
+class TorsionalInertia:
+    """A torsion-only lumped inertia at a node: a motor rotor on its own bearings.
+
+    Only the node's torsion DOF ``rz`` carries it; the node's lateral DOF (x, y, rx, ry) are
+    held at zero by the inertia's own bearings (constrained), so it is joined to the shaft
+    line by a coupling's torsional spring only.
+
+    Parameters
+    ----------
+    node : int
+        0-based node (joined only by couplings).
+    Ip : float
+        Polar moment of inertia, kg m^2.
+    name : str
+        Label used in reports.
+    """
+
+    node: int
+    Ip: float
+    name: str = ""
+
+    speed_dependent: ClassVar[bool] = False
+    rotor: ClassVar[bool] = True
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """The node's torsion DOF."""
+        return node_keys(self.node, ("rz",))
+
+    def constrained_keys(self) -> tuple[DofKey, ...]:
+        """The node's lateral DOF, held by the inertia's own bearings."""
+        return node_keys(self.node, ("x", "y", "rx", "ry"))
+
+    def matrices(self, speed: float = 0.0) -> ComponentMatrices:
+        """``[[Ip]]`` on rz."""
+        return ComponentMatrices(M=np.array([[self.Ip]]))

@@ -3,23 +3,34 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from rubsim.dofs import DofMap
-from rubsim.model.components import Coupling, Disk, Housing, Pedestal, ShaftElement
+from rubsim.dofs import DofKey, DofMap
+from rubsim.elements.bearing_models import BearingModel
+from rubsim.model.components import (
+    Coupling,
+    Disk,
+    Housing,
+    Pedestal,
+    ShaftElement,
+    TorsionalInertia,
+)
+from rubsim.model.interface import Component, constrained_keys
+from rubsim.model.supports import BearingFilm, PedestalMass
 
 
 @dataclass(frozen=True)
 class BearingSupport:
-    """An oil-film bearing (or plain spring-damper) at a rotor node.
+    """A bearing at a rotor node: an oil film, a spring-damper or a pin.
 
     Parameters
     ----------
     node : int
         0-based journal node.
-    model : rubsim.elements.bearings.BearingModel
-        Speed-dependent 8-coefficient model.
+    model : rubsim.elements.bearing_models.BearingModel
+        Speed-dependent 8-coefficient model (or a constraint, ``PinnedSupport``).
     pedestal : Pedestal or None
         Lumped support under the bearing; None for a rigid foundation.
     name : str
@@ -27,7 +38,7 @@ class BearingSupport:
     """
 
     node: int
-    model: object
+    model: BearingModel
     pedestal: Pedestal | None = None
     name: str = ""
 
@@ -142,6 +153,10 @@ class Rig:
     housing : Housing or None
     contact : Contact or None
     unbalances : tuple[Unbalance, ...]
+    inertias : tuple[TorsionalInertia, ...]
+        Torsion-only lumped inertias (a motor rotor on its own bearings).
+    parts : tuple[Component, ...]
+        Further components (any object of the :mod:`rubsim.model.interface` contract).
     damping : Damping
     labels : dict[str, int]
         Station labels to 0-based node indices.
@@ -166,6 +181,8 @@ class Rig:
     housing: Housing | None = None
     contact: Contact | None = None
     unbalances: tuple[Unbalance, ...] = ()
+    inertias: tuple[TorsionalInertia, ...] = ()
+    parts: tuple[Component, ...] = ()
     damping: Damping = field(default_factory=Damping)
     labels: dict[str, int] = field(default_factory=dict)
     gravity: float = 9.81
@@ -178,7 +195,26 @@ class Rig:
         """Pedestals in bearing order (bearings on a rigid foundation have none)."""
         return [b.pedestal for b in self.bearings if b.pedestal is not None]
 
-    @property
+    def components(self) -> tuple[Component, ...]:
+        """Every part as a component (:mod:`rubsim.model.interface`), for the assembly loop."""
+        out: list[Component] = [*self.elements, *self.disks, *self.couplings, *self.inertias]
+        k = 0
+        for b in self.bearings:
+            if b.pedestal is None:
+                out.append(BearingFilm(b, None))
+                continue
+            out += [BearingFilm(b, k), PedestalMass(b.pedestal, k)]
+            k += 1
+        if self.housing is not None:
+            out.append(self.housing)
+        return (*out, *self.parts)
+
+    @cached_property
+    def constrained(self) -> frozenset[DofKey]:
+        """DOF held at zero by the components (pins, torsion-only inertias)."""
+        return frozenset(k for c in self.components() for k in constrained_keys(c))
+
+    @cached_property
     def dofs(self) -> DofMap:
         """The DOF map of the assembled system."""
         return DofMap(
@@ -186,14 +222,8 @@ class Rig:
             n_pedestals=len(self.pedestals),
             has_housing=self.housing is not None,
             labels=dict(self.labels),
+            constrained=self.constrained,
         )
-
-    def node_label(self, node: int) -> str:
-        """A label of a 0-based node, or ``node N`` (1-based) when it has none."""
-        for k, v in self.labels.items():
-            if v == node:
-                return k
-        return f"node {node + 1}"
 
     def shaft_diameter_at(self, node: int) -> float:
         """Largest outer diameter of the shaft elements touching a node, m."""
