@@ -175,11 +175,34 @@ def assemble(rig: Rig, speed: float) -> SystemMatrices:
     )
 
 
+def weight_vector(
+    components: Iterable[Component], dofs: DofMap, gravity: float
+) -> np.ndarray:
+    """Weight of some components along -y on the DOF of ``dofs``, N: ``f = -g M e_y``.
+
+    ``e_y`` is a unit rigid translation in y; the product is taken on the unconstrained DOF
+    (a pinned node moves with the rigid translation too) and then restricted to the free ones,
+    so a constraint drops its own reaction, not the consistent loads next to it.
+    """
+    parts = list(components)
+    full = DofMap(n_nodes=dofs.n_nodes, n_pedestals=dofs.n_pedestals,
+                  has_housing=dofs.has_housing)
+    M = assemble_components(parts, full)["M"] if dofs.constrained else None
+    if M is None:
+        return -gravity * (assemble_components(parts, dofs)["M"] @ dofs.unit_translation("y"))
+    f = -gravity * (M @ full.unit_translation("y"))
+    return f[full.locate(dofs.keys)]
+
+
 def gravity_vector(rig: Rig) -> np.ndarray:
     """Weight of the rotor, pedestals and housing as a global force vector (N), along -y.
 
     Consistent nodal loads from the mass matrix: ``f = -g M e_y`` where ``e_y`` is a unit
     rigid translation in y (for beam elements this also gives the consistent end moments).
     """
-    base = _speed_independent(rig)
-    return -rig.gravity * (base["M"] @ rig.dofs.unit_translation("y"))
+    dofs = rig.dofs
+    if not dofs.constrained:
+        base = _speed_independent(rig)
+        return -rig.gravity * (base["M"] @ dofs.unit_translation("y"))
+    fixed = [c for c in rig.components() if not c.speed_dependent]
+    return weight_vector(fixed, dofs, rig.gravity)

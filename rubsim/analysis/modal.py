@@ -92,6 +92,48 @@ def _dense_eig(system: SystemMatrices) -> tuple[np.ndarray, np.ndarray]:
     return lam, z
 
 
+@dataclass(frozen=True)
+class _Matrices:
+    M: sp.csr_array
+    C: sp.csr_array
+    K: sp.csr_array
+
+
+def _massless_dofs(M: sp.sparray) -> np.ndarray:
+    """DOF with no mass at all (a massless shaft's rotations, say): empty rows of M."""
+    return np.flatnonzero(np.asarray(abs(sp.csr_array(M)).sum(axis=1)).ravel() == 0.0)
+
+
+def _eigs_condensed(
+    system: SystemMatrices, s: np.ndarray, k: int, sigma: float, v0, tol: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenpairs with the massless DOF ``s`` condensed out (exact: with no mass and no
+    damping their equations are static, ``K_ss q_s + K_sm q_m = 0``, Guyan 1965)."""
+    n = system.M.shape[0]
+    m = np.setdiff1d(np.arange(n), s)
+    C = sp.csr_array(system.C)
+    if abs(C[s][:, :]).sum() or abs(C[:, s]).sum():
+        raise ValueError(
+            f"{len(s)} DOF have no mass but damping (Rayleigh stiffness-proportional or "
+            "internal damping on a massless shaft): give them mass or leave out that damping"
+        )
+    K = sp.csc_array(system.K)
+    T = -spla.splu(sp.csc_matrix(K[s][:, s])).solve(K[s][:, m].toarray())
+    reduced = _Matrices(
+        M=sp.csr_array(system.M)[m][:, m],
+        C=C[m][:, m],
+        K=sp.csr_array(K[m][:, m] + sp.csr_array(K[m][:, s] @ T)),
+    )
+    v0m = None if v0 is None else np.concatenate([v0[m], v0[n + m]])
+    lam, Zm = _eigs(reduced, min(k, 2 * m.size - 2), sigma, v0m, tol)
+    Z = np.zeros((2 * n, Zm.shape[1]), dtype=Zm.dtype)
+    for half in (0, 1):
+        part = Zm[half * m.size:(half + 1) * m.size]
+        Z[half * n + m] = part
+        Z[half * n + s] = T @ part
+    return lam, Z
+
+
 def _eigs(
     system: SystemMatrices, k: int, sigma: float, v0: np.ndarray | None, tol: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -100,8 +142,11 @@ def _eigs(
     ARPACK needs ``k < 2 n - 1``; a model too small for that is solved densely. Without a
     starting vector a fixed pseudo-random one is used, so results are reproducible. If
     ARPACK stops before convergence with all ``k`` pairs converged they are used; otherwise
-    it is restarted once from another vector.
+    it is restarted once from another vector. Massless DOF are condensed out first.
     """
+    massless = _massless_dofs(system.M)
+    if massless.size:
+        return _eigs_condensed(system, massless, k, sigma, v0, tol)
     size = 2 * system.M.shape[0]
     if k >= size - 1:
         return _dense_eig(system)
@@ -259,6 +304,8 @@ def orbit_direction(dofs: DofMap, phi: np.ndarray, circular_ratio: float = 0.9) 
         ``"horizontal"`` (major axis within 45 deg of x), ``"vertical"`` or None.
     """
     x, y = phi[dofs.rotor_dofs("x")], phi[dofs.rotor_dofs("y")]
+    if x.size == 0:  # every node's x and y pinned: no orbit
+        return None
     k = int(np.argmax(np.abs(x) ** 2 + np.abs(y) ** 2))
     p, q = (x[k] + 1j * y[k]) / 2, np.conj(x[k] - 1j * y[k]) / 2
     major, minor = abs(p) + abs(q), abs(abs(p) - abs(q))

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from rubsim.assembly import assemble_components
+from rubsim.assembly import assemble_components, weight_vector
 from rubsim.dofs import DofMap
 from rubsim.model.interface import constrained_keys
 from rubsim.model.rig import Rig
@@ -23,16 +23,13 @@ def rotor_dof_map(rig: Rig) -> DofMap:
     return DofMap(n_nodes=rig.n_nodes, labels=dict(rig.labels), constrained=held)
 
 
-def _rotor_matrices(rig: Rig) -> tuple[DofMap, dict]:
-    rotor = [c for c in rig.components() if getattr(c, "rotor", False)]
-    dofs = rotor_dof_map(rig)
-    return dofs, assemble_components(rotor, dofs)
+def _rotor_parts(rig: Rig) -> list:
+    return [c for c in rig.components() if getattr(c, "rotor", False)]
 
 
 def rotor_weight_vector(rig: Rig) -> np.ndarray:
     """Weight of the rotor alone on the DOF of :func:`rotor_dof_map`, N (consistent loads)."""
-    dofs, mats = _rotor_matrices(rig)
-    return -rig.gravity * (mats["M"] @ dofs.unit_translation("y"))
+    return weight_vector(_rotor_parts(rig), rotor_dof_map(rig), rig.gravity)
 
 
 def rigid_lever_arms(rig: Rig) -> np.ndarray:
@@ -109,12 +106,12 @@ def support_reactions(rig: Rig) -> np.ndarray:
     """
     if len(rig.bearings) < 2:
         raise ValueError("the static bearing loads need at least two bearings")
-    dofs, mats = _rotor_matrices(rig)
-    f = -rig.gravity * (mats["M"] @ dofs.unit_translation("y"))
+    dofs = rotor_dof_map(rig)
+    K = assemble_components(_rotor_parts(rig), dofs)["K"].tocsc()
+    f = rotor_weight_vector(rig)
     pins = {dofs.rotor(b.node, d) for b in rig.bearings for d in ("x", "y")}
     fixed = pins | set(dofs.rotor_dofs("rz"))  # torsion takes no weight
     free = np.array([i for i in range(dofs.size) if i not in fixed])
-    K = mats["K"].tocsc()
     q = np.zeros(dofs.size)
     q[free] = spla.spsolve(K[free][:, free], f[free])
     residual = K @ q - f  # support forces acting on the rotor
