@@ -175,6 +175,36 @@ def assemble(rig: Rig, speed: float) -> SystemMatrices:
     )
 
 
+def rotating_force_vector(parts: Iterable, dofs: DofMap, speed: float) -> np.ndarray:
+    """Sum of the parts' forces turning with the shaft (``rotating_force``), complex, N.
+
+    The force is ``Re(F e^{i Omega t})`` in the fixed frame; a part without the method adds
+    nothing, and the share on a constrained DOF goes to its support.
+    """
+    f = np.zeros(dofs.size, complex)
+    for part in parts:
+        method = getattr(part, "rotating_force", None)
+        if method is None:
+            continue
+        idx = dofs.locate(part.dof_keys())
+        keep = idx >= 0
+        np.add.at(f, idx[keep], np.asarray(method(speed), complex)[keep])
+    return f
+
+
+def constant_force_vector(parts: Iterable, dofs: DofMap) -> np.ndarray:
+    """Sum of the parts' static forces (``constant_force``), N (besides the weight)."""
+    f = np.zeros(dofs.size)
+    for part in parts:
+        method = getattr(part, "constant_force", None)
+        if method is None:
+            continue
+        idx = dofs.locate(part.dof_keys())
+        keep = idx >= 0
+        np.add.at(f, idx[keep], np.asarray(method(), float)[keep])
+    return f
+
+
 def weight_vector(
     components: Iterable[Component], dofs: DofMap, gravity: float
 ) -> np.ndarray:

@@ -105,11 +105,24 @@ def _check_modes(modes: int, rig) -> None:
 
 @app.command()
 @clean_errors
-def rigs() -> None:
-    """List the built-in rigs."""
+def rigs(
+    show: Annotated[
+        str | None,
+        typer.Option("--show", help="Print this rig (built-in name or rig file) as a rig file, "
+                     "every value with its SI unit."),
+    ] = None,
+) -> None:
+    """List the built-in rigs (or print one as a rig file with --show)."""
     from rich.table import Table
 
     from rubsim.config.loader import builtin_rigs
+
+    if show is not None:
+        from rubsim.config.loader import read_rig_file
+        from rubsim.config.writer import rig_file_toml
+
+        typer.echo(rig_file_toml(read_rig_file(show)), nl=False)
+        return
 
     table = Table("rig", "description")
     for name, text in builtin_rigs().items():

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from rubsim.assembly import assemble, gravity_vector
+from rubsim.assembly import assemble, constant_force_vector, gravity_vector
 from rubsim.dofs import DofMap
 from rubsim.model.rig import STATIC_STATES, Rig
 from rubsim.model.statics import (  # noqa: F401 (the static bearing loads live with the model)
@@ -103,7 +103,7 @@ def static_load_vector(
     """
     state = _state(rig, static_state)
     dofs = rig.dofs
-    load = gravity_vector(rig).copy()
+    load = gravity_vector(rig) + constant_force_vector(rig.components(), dofs)
     reactions = support_reactions(rig)
     if state == "linearised":
         return load, reactions

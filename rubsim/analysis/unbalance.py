@@ -41,7 +41,7 @@ import xarray as xr
 
 from rubsim.analysis.modal import RPM
 from rubsim.analysis.static import StaticResult
-from rubsim.assembly import assemble
+from rubsim.assembly import assemble, rotating_force_vector
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
 
@@ -62,13 +62,7 @@ def unbalance_force(rig: Rig, unbalances: Sequence[Unbalance]) -> np.ndarray:
     numpy.ndarray, complex, shape (n_dof,)
         ``f_x = me e^{i phi}``, ``f_y = -i me e^{i phi}`` at each unbalance node, kg m.
     """
-    dofs = rig.dofs
-    f = np.zeros(dofs.size, complex)
-    for u in unbalances:
-        a = u.me * np.exp(1j * u.phase)
-        f[dofs.rotor(u.node, "x")] += a
-        f[dofs.rotor(u.node, "y")] += -1j * a
-    return f
+    return rotating_force_vector(unbalances, rig.dofs, 1.0)
 
 
 def _unit(name: str) -> str:

@@ -114,6 +114,20 @@ def parse_rig(data: dict, where: str = "rig file") -> s.RigFile:
         raise RigFileError(f"{where}: not a usable rig file: nested too deeply") from None
 
 
+def read_rig_file(source: str | Path) -> s.RigFile:
+    """The validated rig file (schema object) of a built-in rig by name or a path.
+
+    Raises
+    ------
+    RigFileError
+        With a message naming the field and what is wrong.
+    """
+    data, where = _read(source)
+    spec = parse_rig(data, where)
+    rig_from_data(data, where)  # the rules between fields are checked while building
+    return spec
+
+
 def load_rig(source: str | Path) -> Rig:
     """Load a built-in rig by name or a rig file by path.
 

@@ -9,10 +9,17 @@ component's contribution to ``M q'' + C(Omega) q' + K(Omega) q = f`` is
 
 where ``C`` and ``K`` may themselves depend on the speed (bearings: ``speed_dependent``).
 Rotor parts (``rotor = True``) also take the rotor's Rayleigh damping (``Rig.damping``), and
-a shaft element's ``K_bending`` its internal damping. A component may add forces:
-``constant_force`` (static, e.g. weight other than the mass matrix's) and ``rotating_force``
-(complex amplitude per unit ``Omega^2`` of a force turning with the shaft, e.g. unbalance);
-see docs/extending.md.
+a shaft element's ``K_bending`` its internal damping. A component may also give, on its
+``dof_keys``:
+
+* ``constant_force() -> ndarray``: a static force besides its weight, N (added to the
+  static load, :func:`rubsim.analysis.static.static_load_vector`);
+* ``rotating_force(speed) -> complex ndarray``: the amplitude ``F`` of a force
+  ``Re(F e^{i Omega t})`` turning with the shaft, N (:class:`rubsim.model.rig.Unbalance`:
+  ``Omega^2 me e^{i phase} (1, -i)``; :func:`rubsim.analysis.unbalance.unbalance_force`);
+* ``constrained_keys() -> keys``: DOF it holds at zero (a pin), eliminated from the system.
+
+See docs/extending.md.
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ from functools import cached_property
 
 import numpy as np
 
-from rubsim.dofs import DofKey, DofMap
+from rubsim.dofs import DofKey, DofMap, node_keys
 from rubsim.elements.bearing_models import BearingModel
 from rubsim.model.components import (
     Coupling,
@@ -60,6 +60,16 @@ class Unbalance:
     node: int
     me: float
     phase: float = 0.0
+
+    def dof_keys(self) -> tuple[DofKey, ...]:
+        """The node's x and y, where the force acts."""
+        return node_keys(self.node, ("x", "y"))
+
+    def rotating_force(self, speed: float) -> np.ndarray:
+        """Complex amplitude of the force turning with the shaft, N: the force is
+        ``Re(F e^{i Omega t})`` with ``F = Omega^2 me e^{i phase} (1, -i)`` on (x, y)."""
+        a = speed**2 * self.me * np.exp(1j * self.phase)
+        return np.array([a, -1j * a])
 
 
 @dataclass(frozen=True)
