@@ -159,6 +159,13 @@ class DofMap:
         """The nodes of :meth:`rotor_dofs` (every node unless some are constrained)."""
         return [k[1] for k in self._index if k[0] == "node" and k[2] == dof]
 
+    def node_values(self, vector: np.ndarray, dof: str) -> np.ndarray:
+        """One rotor DOF kind of a global vector at every node, 0 where it is held."""
+        vector = np.asarray(vector)
+        out = np.zeros(self.n_nodes, dtype=vector.dtype)
+        out[self.rotor_nodes(dof)] = vector[self.rotor_dofs(dof)]
+        return out
+
     def owner_dofs(self, owner: str) -> list[int]:
         """Global indices of every DOF of one kind of owner (``"node"``, ``"pedestal"``, ...)."""
         return [v for k, v in self._index.items() if k[0] == owner]

@@ -61,9 +61,7 @@ class StaticResult:
     def vertical_deflection(self) -> np.ndarray:
         """Vertical deflection of every rotor node, m (0 where y is held by a pin)."""
         dofs = self.dofs or DofMap(n_nodes=len(self.node_z))
-        out = np.zeros(len(self.node_z))
-        out[dofs.rotor_nodes("y")] = self.displacement[dofs.rotor_dofs("y")]
-        return out
+        return dofs.node_values(self.displacement, "y")
 
 
 def _state(rig: Rig, static_state: str | None) -> str:

@@ -464,13 +464,6 @@ class CalibrationResult:
         """The calibrated rig."""
         return build_rig(parse_rig(self.data, "calibrated rig"))
 
-    def rig_toml(self) -> str:
-        """The calibrated rig file as TOML text, every quantity with its unit (save it and
-        ``load_rig`` reads back the identical rig)."""
-        from rubsim.config.writer import rig_table_toml
-
-        return rig_table_toml(self.data, "calibrated rig")
-
     def to_dict(self) -> dict:
         """JSON-ready summary (SI values, Hz, %)."""
         return {

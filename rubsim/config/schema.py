@@ -10,6 +10,7 @@ strict (``node = true`` or ``elements = 2.0`` are refused). The field types are 
 Class names end in ``Section`` (a table of the file), never a model class's name.
 """
 
+# ruff: noqa: RUF012 (pydantic copies mutable defaults per instance; ruff cannot see the base)
 from __future__ import annotations
 
 import math

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import types
 import typing
-from pathlib import Path  # noqa: TC003
+from pathlib import Path
 from typing import Any
 
 import tomli_w

@@ -207,7 +207,7 @@ def _planar_operators(length: float, phi: float) -> dict[str, np.ndarray]:
 
 def _embed_planes(planar: np.ndarray) -> np.ndarray:
     """Place one isotropic planar 4x4 matrix in both planes of a 10x10 element matrix."""
-    out = np.zeros((10, 10))
+    out = np.zeros((2 * DOF_PER_NODE, 2 * DOF_PER_NODE))
     out[np.ix_(_XZ_PLANE, _XZ_PLANE)] = planar
     out[np.ix_(_YZ_PLANE, _YZ_PLANE)] = _YZ_SIGN[:, None] * planar * _YZ_SIGN[None, :]
     return out
@@ -222,8 +222,8 @@ def _gyroscopic(length: float, phi: float, rho_polar: float) -> np.ndarray:
     """
     xi = (_GAUSS_POINTS + 1.0) / 2.0
     _, n_phi, _, _ = planar_shape_functions(xi, length, phi)
-    n_ry = np.zeros((xi.size, 10))
-    n_rx = np.zeros((xi.size, 10))
+    n_ry = np.zeros((xi.size, 2 * DOF_PER_NODE))
+    n_rx = np.zeros((xi.size, 2 * DOF_PER_NODE))
     n_ry[:, _XZ_PLANE] = n_phi
     n_rx[:, _YZ_PLANE] = -n_phi * _YZ_SIGN
     cross = _gauss_integral(n_rx, n_ry, length)

@@ -191,7 +191,7 @@ def plot_mode_shape(modal_result: ModalResult, mode_index: int, rig: Rig) -> Fig
     dofs, z = modal_result.dofs, np.asarray(rig.node_z)
     phi, kind = modal_result.mode_shapes[mode_index], modal_result.kind[mode_index]
     parts = ("rz",) if kind in ("torsional", "rigid") else ("x", "y")
-    values = {d: phi[dofs.rotor_dofs(d)] for d in parts}
+    values = {d: dofs.node_values(phi, d) for d in parts}
     peak = max(np.abs(v).max() for v in values.values()) or 1.0
     for (d, v), style in zip(values.items(), ("-", "--")):
         (line,) = ax.plot(z, v.real / peak, style, marker="o", ms=3, label=f"{d} (real part)")

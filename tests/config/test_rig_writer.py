@@ -94,8 +94,27 @@ def test_calibrated_rig_round_trip():
     fit = calibrate(data, [ParameterSpec("bearings.1.kyy", 1e5, 1e8),
                            ParameterSpec("bearings.2.kyy", 1e5, 1e8)],
                     [Target("lateral", 1, f)], 0.0)
-    text = fit.rig_toml()
+    text = rig_table_toml(fit.data)  # the fitted rig-file table, saved
     _same_rig(fit.rig(), build_rig(parse_rig(tomllib.loads(text))), 0.0)
     scaled = scale_mass_stiffness(fit.data, 0.5)
     _same_rig(build_rig(parse_rig(scaled)),
               build_rig(parse_rig(tomllib.loads(rig_table_toml(scaled)))), 0.0)
+
+
+def test_cli_rigs_show(tmp_path):
+    """``rubsim rigs --show NAME`` prints the rig file with units; it reloads to the same
+    rig; a rig that does not exist is one error line and exit 2."""
+    from typer.testing import CliRunner
+
+    from rubsim.cli import app
+
+    runner = CliRunner()
+    done = runner.invoke(app, ["rigs", "--show", "modarot"])
+    assert done.exit_code == 0, done.output
+    path = tmp_path / "modarot.toml"
+    path.write_text(done.stdout)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _same_rig(load_rig("modarot"), load_rig(path), 700 * RPM)
+    bad = runner.invoke(app, ["rigs", "--show", "no_such_rig"])
+    assert bad.exit_code == 2 and "error: no_such_rig: no such file" in bad.output

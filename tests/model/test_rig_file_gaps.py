@@ -171,8 +171,8 @@ def test_rigid_stator_contact_series_springs():
 def test_housing_values_with_units():
     """Housing stiffness and damping take units like every other field (N/m on x, y, z,
     N m/rad on rx, ry, rz); a unit of the wrong kind names the field."""
-    from rubsim.config.loader import load_rig
     from rubsim.calibrate.fit import read_rig_table
+    from rubsim.config.loader import load_rig
 
     data = read_rig_table("two_disk")
     data["housing"].pop("damped_frequencies_hz")
