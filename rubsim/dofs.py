@@ -37,7 +37,7 @@ def node_keys(node: int, names: tuple[str, ...] = ROTOR_DOF) -> tuple[DofKey, ..
     return tuple(("node", node, d) for d in names)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True)
 class DofMap:
     """Names every global DOF of an assembled system.
 

@@ -10,6 +10,7 @@ strict (``node = true`` or ``elements = 2.0`` are refused).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, StrictInt
@@ -33,6 +34,7 @@ def _suggestion(raw, value: float, limit: lim.Limit) -> str:
     return f"; bare numbers are SI ({limit.unit}): write \"{lim.fmt(value)} {limit.hint}\"?"
 
 
+@dataclass(frozen=True)
 class Quantity(BeforeValidator):
     """The validator of a quantity field; ``dimension`` (a :mod:`rubsim.config.units`
     dimension, None for a pure number) tells the rig writer which unit to write."""
@@ -62,9 +64,7 @@ def _q(dimension: str | None, limit: lim.Limit):
             raise ValueError(why + _suggestion(raw, value, limit))
         return value
 
-    validator = Quantity(parse)
-    object.__setattr__(validator, "dimension", dimension)
-    return validator
+    return Quantity(parse, dimension=dimension)
 
 
 def _node_ref(raw):
@@ -146,6 +146,7 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+@dataclass(frozen=True)
 class SixQuantities(BeforeValidator):
     """The validator of a six-DOF diagonal (x, y, z, rx, ry, rz): translations and rotations
     each in their own unit; ``dimensions`` tells the rig writer which units to write."""
@@ -167,9 +168,7 @@ def _six(translation: str, rotation: str, limit: lim.Limit):
             )
         return [p(v) for p, v in zip(parsers, raw, strict=True)]
 
-    validator = SixQuantities(parse)
-    object.__setattr__(validator, "dimensions", dims)
-    return validator
+    return SixQuantities(parse, dimensions=dims)
 
 
 #: Housing stiffness diagonal: N/m on x, y, z; N m/rad on rx, ry, rz (bare numbers SI).
