@@ -180,6 +180,19 @@ def rotating_force_vector(parts: Iterable, dofs: DofMap, speed: float) -> np.nda
 
     The force is ``Re(F e^{i Omega t})`` in the fixed frame; a part without the method adds
     nothing, and the share on a constrained DOF goes to its support.
+
+    Parameters
+    ----------
+    parts : iterable
+        Components (or unbalances) with ``dof_keys`` and, optionally, ``rotating_force``.
+    dofs : DofMap
+    speed : float
+        Spin speed Omega, rad/s.
+
+    Returns
+    -------
+    numpy.ndarray, complex, shape (dofs.size,)
+        Amplitude ``F``, N.
     """
     f = np.zeros(dofs.size, complex)
     for part in parts:
@@ -193,7 +206,19 @@ def rotating_force_vector(parts: Iterable, dofs: DofMap, speed: float) -> np.nda
 
 
 def constant_force_vector(parts: Iterable, dofs: DofMap) -> np.ndarray:
-    """Sum of the parts' static forces (``constant_force``), N (besides the weight)."""
+    """Sum of the parts' static forces (``constant_force``), besides their weight.
+
+    Parameters
+    ----------
+    parts : iterable
+        Components with ``dof_keys`` and, optionally, ``constant_force``.
+    dofs : DofMap
+
+    Returns
+    -------
+    numpy.ndarray, shape (dofs.size,)
+        Force, N (N m on rotations).
+    """
     f = np.zeros(dofs.size)
     for part in parts:
         method = getattr(part, "constant_force", None)
@@ -213,6 +238,18 @@ def weight_vector(
     ``e_y`` is a unit rigid translation in y; the product is taken on the unconstrained DOF
     (a pinned node moves with the rigid translation too) and then restricted to the free ones,
     so a constraint drops its own reaction, not the consistent loads next to it.
+
+    Parameters
+    ----------
+    components : iterable of Component
+    dofs : DofMap
+    gravity : float
+        Acceleration of gravity, m/s^2 (acting along -y).
+
+    Returns
+    -------
+    numpy.ndarray, shape (dofs.size,)
+        Force, N (N m on rotations).
     """
     parts = list(components)
     full = DofMap(n_nodes=dofs.n_nodes, n_pedestals=dofs.n_pedestals,

@@ -18,6 +18,8 @@ from functools import cached_property
 import numpy as np
 
 ROTOR_DOF: tuple[str, ...] = ("x", "y", "rx", "ry", "rz")
+#: The bending (lateral) DOF of a rotor node; the fifth, ``rz``, is torsion.
+LATERAL_DOF: tuple[str, ...] = ("x", "y", "rx", "ry")
 PEDESTAL_DOF: tuple[str, ...] = ("x", "y")
 HOUSING_DOF: tuple[str, ...] = ("x", "y", "z", "rx", "ry", "rz")
 #: The DOF names of each kind of owner, in local order.
@@ -33,7 +35,20 @@ DofKey = tuple[str, int, str]
 
 
 def node_keys(node: int, names: tuple[str, ...] = ROTOR_DOF) -> tuple[DofKey, ...]:
-    """The keys of some DOF of one rotor node (default all five, in ``ROTOR_DOF`` order)."""
+    """The keys of some DOF of one rotor node.
+
+    Parameters
+    ----------
+    node : int
+        0-based rotor node.
+    names : tuple of str
+        DOF names, default all five in ``ROTOR_DOF`` order.
+
+    Returns
+    -------
+    tuple of DofKey
+        ``("node", node, name)`` for each name.
+    """
     return tuple(("node", node, d) for d in names)
 
 

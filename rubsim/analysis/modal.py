@@ -40,7 +40,7 @@ import scipy.sparse.linalg as spla
 import xarray as xr
 
 from rubsim.assembly import SystemMatrices, assemble
-from rubsim.dofs import HOUSING_DOF, PEDESTAL_DOF, DofMap
+from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
 
 #: DOF groups whose kinetic-energy fraction decides the kind of a mode, in column order of
@@ -242,7 +242,7 @@ def dof_groups(dofs: DofMap) -> dict[str, np.ndarray]:
         ``lateral`` (rotor x, y, rx, ry), ``torsional`` (rotor rz), ``foundation``
         (pedestal x, y) and ``housing`` (the six housing DOF).
     """
-    lateral = [i for d in ("x", "y", "rx", "ry") for i in dofs.rotor_dofs(d)]
+    lateral = [i for d in LATERAL_DOF for i in dofs.rotor_dofs(d)]
     pedestal = [dofs.pedestal(k, d) for k in range(dofs.n_pedestals) for d in PEDESTAL_DOF]
     housing = [dofs.housing(d) for d in HOUSING_DOF] if dofs.has_housing else []
     idx = (sorted(lateral), dofs.rotor_dofs("rz"), pedestal, housing)

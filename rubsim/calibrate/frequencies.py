@@ -64,7 +64,7 @@ from scipy.optimize import least_squares
 
 from rubsim.assembly import assemble
 from rubsim.config.loader import RigFileError, build_rig, parse_rig
-from rubsim.dofs import HOUSING_DOF, PEDESTAL_DOF
+from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF
 from rubsim.model.rig import Rig
 
 __all__ = [
@@ -83,7 +83,7 @@ TargetKind = Literal["torsional", "lateral", "housing"]
 KINDS: tuple[str, ...] = ("torsional", "lateral", "housing")
 RPM = 2.0 * math.pi / 60.0  # rpm -> rad/s
 _RIGID_HZ = 1e-3  # torsional modes below this frequency are rigid-body rotations
-_LATERAL_DOF = ("x", "y", "rx", "ry")
+_LATERAL_DOF = LATERAL_DOF
 
 
 class CalibrationError(ValueError):

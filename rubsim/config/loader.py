@@ -117,6 +117,15 @@ def parse_rig(data: dict, where: str = "rig file") -> s.RigFile:
 def read_rig_file(source: str | Path) -> s.RigFile:
     """The validated rig file (schema object) of a built-in rig by name or a path.
 
+    Parameters
+    ----------
+    source : str or pathlib.Path
+
+    Returns
+    -------
+    RigFile
+        Valid in every rule (the rig is built once to check the rules between fields).
+
     Raises
     ------
     RigFileError

@@ -116,6 +116,18 @@ def rig_file_toml(spec: RigFile) -> str:
 def rig_table_toml(table: dict, where: str = "rig table") -> str:
     """TOML text of a raw rig-file table (e.g. a calibration's fitted table), validated first.
 
+    Parameters
+    ----------
+    table : dict
+        Raw rig-file table (``tomllib`` output, or ``result.data`` of a calibration).
+    where : str
+        Names the table in an error message.
+
+    Returns
+    -------
+    str
+        See :func:`rig_file_toml`.
+
     Raises
     ------
     rubsim.config.loader.RigFileError
@@ -127,7 +139,18 @@ def rig_table_toml(table: dict, where: str = "rig table") -> str:
 
 
 def save_rig_file(spec: RigFile, path: str | Path) -> Path:
-    """Write :func:`rig_file_toml` to ``path`` whole or not at all; returns the path."""
+    """Write :func:`rig_file_toml` to a file, whole or not at all.
+
+    Parameters
+    ----------
+    spec : RigFile
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     from rubsim.atomic import write_text_atomic
 
     return write_text_atomic(path, rig_file_toml(spec))

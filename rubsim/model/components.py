@@ -14,7 +14,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from rubsim.dofs import HOUSING_DOF, DofKey, node_keys
+from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, DofKey, node_keys
 from rubsim.elements.coupling import coupling_matrices
 from rubsim.elements.disk import disk_matrices
 from rubsim.elements.shaft import shaft_element_matrices
@@ -266,7 +266,7 @@ class TorsionalInertia:
 
     def constrained_keys(self) -> tuple[DofKey, ...]:
         """The node's lateral DOF, held by the inertia's own bearings."""
-        return node_keys(self.node, ("x", "y", "rx", "ry"))
+        return node_keys(self.node, LATERAL_DOF)
 
     def matrices(self, speed: float = 0.0) -> ComponentMatrices:
         """``[[Ip]]`` on rz."""

@@ -17,7 +17,17 @@ from rubsim.model.rig import Rig
 
 
 def rotor_dof_map(rig: Rig) -> DofMap:
-    """The DOF map of the rotor alone (no pedestals, housing or bearing constraints)."""
+    """The DOF map of the rotor alone (no pedestals, housing or bearing constraints).
+
+    Parameters
+    ----------
+    rig : Rig
+
+    Returns
+    -------
+    DofMap
+        Rotor nodes only; DOF held by rotor parts (a torsion-only inertia) left out.
+    """
     rotor = [c for c in rig.components() if getattr(c, "rotor", False)]
     held = frozenset(k for c in rotor for k in constrained_keys(c))
     return DofMap(n_nodes=rig.n_nodes, labels=dict(rig.labels), constrained=held)
@@ -28,7 +38,17 @@ def _rotor_parts(rig: Rig) -> list:
 
 
 def rotor_weight_vector(rig: Rig) -> np.ndarray:
-    """Weight of the rotor alone on the DOF of :func:`rotor_dof_map`, N (consistent loads)."""
+    """Weight of the rotor alone (consistent nodal loads).
+
+    Parameters
+    ----------
+    rig : Rig
+
+    Returns
+    -------
+    numpy.ndarray
+        On the DOF of :func:`rotor_dof_map`, N (N m on rotations).
+    """
     return weight_vector(_rotor_parts(rig), rotor_dof_map(rig), rig.gravity)
 
 
@@ -41,6 +61,15 @@ def rigid_lever_arms(rig: Rig) -> np.ndarray:
     difference springs keep the two flanges' displacement and slope equal, so ``s`` does not
     grow across a coupling. ``u_i = u0 + theta * s_i`` with ``ry = theta`` (``rx = -theta``
     in the y plane) is a zero-energy displacement of the rotor's stiffness matrix.
+
+    Parameters
+    ----------
+    rig : Rig
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_nodes,)
+        ``s_i``, m.
     """
     joined_by_coupling = {c.node for c in rig.couplings}
     z = np.asarray(rig.node_z, float)
@@ -58,6 +87,10 @@ def check_supported(rig: Rig) -> None:
     supports with positive direct stiffness in that direction (a bearing, in series with its
     pedestal if any) do not restrain both rigid motions of the free rotor
     (:func:`rigid_lever_arms`): that needs at least two of them at different lever arms.
+
+    Parameters
+    ----------
+    rig : Rig
 
     Raises
     ------
@@ -93,6 +126,10 @@ def check_supported(rig: Rig) -> None:
 
 def support_reactions(rig: Rig) -> np.ndarray:
     """Vertical bearing loads under weight with the rotor on rigid pins at the bearings.
+
+    Parameters
+    ----------
+    rig : Rig
 
     Returns
     -------
