@@ -46,6 +46,12 @@ class SystemMatrices:
     dofs: DofMap
 
 
+@lru_cache(maxsize=8)
+def _spin(n_nodes: int) -> np.ndarray:
+    """Dense spin operator of ``n_nodes`` rotor nodes (:func:`spin_operator`)."""
+    return spin_operator(n_nodes).toarray()
+
+
 def _with_rotor_damping(comp: Component, mats, damping: Damping | None) -> dict:
     """The component's matrices with the rotor's Rayleigh and internal damping added."""
     out = {name: getattr(mats, name) for name in MATRIX_FIELDS}
@@ -57,11 +63,12 @@ def _with_rotor_damping(comp: Component, mats, damping: Damping | None) -> dict:
     if damping.rayleigh_stiffness and out["K"] is not None:
         extra.append(damping.rayleigh_stiffness * out["K"])
     kb = out["K_bending"]
-    if kb is not None:  # internal damping eta K_b and its circulatory -Omega eta K_b S
+    if kb is not None and damping.internal:  # eta K_b and its circulatory -Omega eta K_b S
         c_int = damping.internal * kb
         extra.append(c_int)
-        spin = spin_operator(kb.shape[0] // DOF_PER_NODE).toarray()
-        out["K_circ"] = -(c_int @ spin) + (0 if out["K_circ"] is None else out["K_circ"])
+        out["K_circ"] = -(c_int @ _spin(kb.shape[0] // DOF_PER_NODE)) + (
+            0 if out["K_circ"] is None else out["K_circ"]
+        )
     if extra:
         out["C"] = sum(extra[1:], extra[0]) + (0 if out["C"] is None else out["C"])
     return out
@@ -93,19 +100,24 @@ def assemble_components(
     triplets: dict[str, tuple[list, list, list]] = {n: ([], [], []) for n in MATRIX_FIELDS}
     for comp in components:
         idx = dofs.locate(comp.dof_keys())
-        keep = np.flatnonzero(idx >= 0)
-        if keep.size == 0:
+        held = idx < 0
+        if held.all():
             continue
-        rows = np.repeat(idx[keep], keep.size)
-        cols = np.tile(idx[keep], keep.size)
+        keep = np.flatnonzero(~held) if held.any() else None
+        placed = idx if keep is None else idx[keep]
+        rows = np.repeat(placed, placed.size)
+        cols = np.broadcast_to(placed, (placed.size, placed.size)).ravel()
         mats = _with_rotor_damping(comp, comp.matrices(speed), damping)
         for name, local in mats.items():
             if local is None:
                 continue
+            local = np.asarray(local, float)
+            if keep is not None:
+                local = local[keep][:, keep]
             r, c, v = triplets[name]
             r.append(rows)
             c.append(cols)
-            v.append(np.asarray(local, float)[np.ix_(keep, keep)].ravel())
+            v.append(local.ravel())
     n = dofs.size
     out = {}
     for name, (r, c, v) in triplets.items():

@@ -8,7 +8,7 @@ in :mod:`rubsim.elements`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import ClassVar
 
@@ -81,14 +81,17 @@ class ShaftElement:
 
     def matrices(self, speed: float = 0.0) -> ComponentMatrices:
         """Timoshenko beam matrices (:func:`rubsim.elements.shaft.shaft_element_matrices`)."""
-        m = _section_matrices(replace(self, node=0))
+        m = _section_matrices(self.length, self.outer_diameter, self.inner_diameter,
+                              self.material, self.shear_coefficient)
         return ComponentMatrices(M=m.M, K=m.K, G=m.G, K_bending=m.K_bending)
 
 
 @lru_cache(maxsize=1024)
-def _section_matrices(element: ShaftElement):
+def _section_matrices(length, outer_diameter, inner_diameter, material, shear_coefficient):
     """Element matrices, computed once per distinct section (the node does not enter)."""
-    return shaft_element_matrices(element)
+    return shaft_element_matrices(
+        ShaftElement(0, length, outer_diameter, inner_diameter, material, shear_coefficient)
+    )
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,8 @@ than two bearings. Also whether the bearings hold the rotor at all (``check_supp
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.sparse.linalg as spla
 
@@ -37,6 +39,18 @@ def _rotor_parts(rig: Rig) -> list:
     return [c for c in rig.components() if getattr(c, "rotor", False)]
 
 
+@lru_cache(maxsize=32)
+def _rotor_stiffness(rig: Rig):
+    """The rotor's stiffness on :func:`rotor_dof_map` (CSC) and its weight vector."""
+    dofs = rotor_dof_map(rig)
+    mats = assemble_components(_rotor_parts(rig), dofs)
+    if dofs.constrained:
+        weight = weight_vector(_rotor_parts(rig), dofs, rig.gravity)
+    else:
+        weight = -rig.gravity * (mats["M"] @ dofs.unit_translation("y"))
+    return dofs, mats["K"].tocsc(), weight
+
+
 def rotor_weight_vector(rig: Rig) -> np.ndarray:
     """Weight of the rotor alone (consistent nodal loads).
 
@@ -49,7 +63,7 @@ def rotor_weight_vector(rig: Rig) -> np.ndarray:
     numpy.ndarray
         On the DOF of :func:`rotor_dof_map`, N (N m on rotations).
     """
-    return weight_vector(_rotor_parts(rig), rotor_dof_map(rig), rig.gravity)
+    return _rotor_stiffness(rig)[2].copy()
 
 
 def rigid_lever_arms(rig: Rig) -> np.ndarray:
@@ -143,9 +157,7 @@ def support_reactions(rig: Rig) -> np.ndarray:
     """
     if len(rig.bearings) < 2:
         raise ValueError("the static bearing loads need at least two bearings")
-    dofs = rotor_dof_map(rig)
-    K = assemble_components(_rotor_parts(rig), dofs)["K"].tocsc()
-    f = rotor_weight_vector(rig)
+    dofs, K, f = _rotor_stiffness(rig)
     pins = {dofs.rotor(b.node, d) for b in rig.bearings for d in ("x", "y")}
     fixed = pins | set(dofs.rotor_dofs("rz"))  # torsion takes no weight
     free = np.array([i for i in range(dofs.size) if i not in fixed])
