@@ -29,6 +29,7 @@ from __future__ import annotations
 from typing import Any
 
 from rubsim.calibrate.frequencies import CalibrationError, get_path, set_path
+from rubsim.config.bearing_types import BEARING_TYPES
 from rubsim.config.loader import parse_rig
 
 __all__ = ["MASS_STIFFNESS_SCALE", "scale_mass_stiffness", "scaled_paths"]
@@ -36,7 +37,6 @@ __all__ = ["MASS_STIFFNESS_SCALE", "scale_mass_stiffness", "scaled_paths"]
 #: Parameter path of the mass/stiffness scale in :func:`rubsim.calibrate.calibrate_response`.
 MASS_STIFFNESS_SCALE = "@mass_stiffness_scale"
 
-_BEARING_COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
 _COUPLING_FIELDS = ("torsional_stiffness", "lateral_stiffness", "bending_stiffness",
                     "torsional_damping")
 _PEDESTAL_FIELDS = ("mass", "kx", "ky", "cx", "cy")
@@ -63,20 +63,14 @@ def scaled_paths(data: dict) -> list[str]:
         if sec.type == "coupling":
             paths += [f"shaft.{i}.{k}" for k in _COUPLING_FIELDS]
     for i, d in enumerate(spec.disks, 1):
-        if d.mass is not None:
+        if d.kind == "torsion":
+            paths.append(f"disks.{i}.Ip")
+        elif d.mass is not None:
             paths += [f"disks.{i}.{k}" for k in ("mass", "Id", "Ip")]
         elif d.density is not None:
             paths.append(f"disks.{i}.density")
     for i, b in enumerate(spec.bearings, 1):
-        if b.type == "constant":
-            paths += [f"bearings.{i}.{k}" for k in _BEARING_COEFFS]
-        elif b.type == "table":
-            paths += [f"bearings.{i}.table.{k}.{j}" for k in _BEARING_COEFFS
-                      for j in range(1, len(b.table.speeds_rpm) + 1)]
-        else:
-            paths.append(f"bearings.{i}.viscosity")
-            if b.load != "auto":
-                paths.append(f"bearings.{i}.load")
+        paths += [f"bearings.{i}.{k}" for k in BEARING_TYPES[b.type].scaled(b)]
         if b.pedestal is not None:
             paths += [f"bearings.{i}.pedestal.{k}" for k in _PEDESTAL_FIELDS]
     return paths

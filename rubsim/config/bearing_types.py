@@ -174,11 +174,16 @@ class BearingType:
     static_load : callable
         ``static_load(section) -> float | "auto" | None``: the load the model needs
         (None: none).
+    scaled : callable
+        ``scaled(section) -> list of str``: the section's fields (dotted, list entries from
+        1) that scale with the rotor's mass and stiffness (``rubsim.calibrate.scale``): its
+        stiffness and damping, or what they follow from.
     """
 
     section: type[BearingBase]
     build: Callable[[BearingBase, float], BearingModel]
     static_load: Callable[[BearingBase], float | str | None] = lambda section: None
+    scaled: Callable[[BearingBase], list[str]] = lambda section: []
 
 
 def _table(t: BearingTable) -> TabulatedBearing:
@@ -195,8 +200,14 @@ BEARING_TYPES: dict[str, BearingType] = {
     "constant": BearingType(
         ConstantBearingSection,
         lambda b, load: ConstantBearing(*(getattr(b, c) for c in COEFFICIENT_NAMES)),
+        scaled=lambda b: list(COEFFICIENT_NAMES),
     ),
-    "table": BearingType(TableBearingSection, lambda b, load: _table(b.table)),
+    "table": BearingType(
+        TableBearingSection,
+        lambda b, load: _table(b.table),
+        scaled=lambda b: [f"table.{k}.{j}" for k in COEFFICIENT_NAMES
+                          for j in range(1, len(b.table.speeds_rpm) + 1)],
+    ),
     "short_journal": BearingType(
         ShortJournalSection,
         lambda b, load: ShortJournalBearing(
@@ -207,6 +218,8 @@ BEARING_TYPES: dict[str, BearingType] = {
             load=load,
         ),
         static_load=lambda b: b.load,
+        # K ~ W/c, C ~ W/(c Omega) at an eccentricity set by eta/W: scale eta (and a given W)
+        scaled=lambda b: ["viscosity"] + ([] if b.load == "auto" else ["load"]),
     ),
     "pinned": BearingType(PinnedSection, lambda b, load: PinnedSupport()),
 }

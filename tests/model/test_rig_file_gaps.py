@@ -187,3 +187,18 @@ def test_housing_values_with_units():
     data["housing"]["stiffness"][3] = "4 MN/m"
     with pytest.raises(RigFileError, match="housing.stiffness: .*torsional"):
         rig_from_data(data)
+
+
+@pytest.mark.parametrize("data", [jeffcott(), two_inertia(0.06, 0.02, 3.2e4)],
+                         ids=["jeffcott", "two_inertia"])
+def test_mass_stiffness_scale_covers_the_new_parts(data):
+    """rubsim.calibrate's mass/stiffness scale multiplies a torsion-only inertia and leaves
+    pins alone: the natural frequencies stay the same (M^-1 K unchanged) while the masses
+    halve."""
+    from rubsim.calibrate.scale import scale_mass_stiffness
+
+    rig, half = rig_from_data(data), rig_from_data(scale_mass_stiffness(data, 0.5))
+    f0 = modal(rig, 0.0, n_modes=3).frequency_hz
+    np.testing.assert_allclose(modal(half, 0.0, n_modes=3).frequency_hz, f0, rtol=1e-9)
+    mass = lambda r: [d.mass for d in r.disks] + [t.Ip for t in r.inertias]  # noqa: E731
+    np.testing.assert_allclose(mass(half), 0.5 * np.array(mass(rig)), rtol=1e-12)
