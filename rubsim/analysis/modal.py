@@ -118,7 +118,13 @@ def _eigs_condensed(
             "internal damping on a massless shaft): give them mass or leave out that damping"
         )
     K = sp.csc_array(system.K)
-    T = -spla.splu(sp.csc_matrix(K[s][:, s])).solve(K[s][:, m].toarray())
+    try:
+        T = -spla.splu(sp.csc_matrix(K[s][:, s])).solve(K[s][:, m].toarray())
+    except RuntimeError:  # exactly singular
+        raise ValueError(
+            f"{len(s)} DOF have no mass and together no stiffness either (a massless part "
+            "free to move): give it mass or hold it"
+        ) from None
     reduced = _Matrices(
         M=sp.csr_array(system.M)[m][:, m],
         C=C[m][:, m],

@@ -310,6 +310,20 @@ def _check_torsion_nodes(spec: s.RigFile, elements: list[ShaftElement], labels: 
             )
 
 
+def _check_torsional_inertia(elements: list, disks: tuple, inertias: tuple) -> None:
+    """A rotor whose shaft is massless needs some polar inertia, or its torsion (free to turn
+    as a whole) has neither mass nor stiffness: the modes are not defined."""
+    if any(e.material.rho > 0 for e in elements):
+        return
+    if sum(d.Ip for d in disks) + sum(t.Ip for t in inertias) < lim.MIN_DOF_INERTIA:
+        raise ValueError(
+            "disks: the shaft is massless and no disk has a polar inertia Ip, so the rotor's "
+            "torsion has no mass (a free rotation with neither inertia nor stiffness); give "
+            f"a disk Ip of at least {lim.fmt(lim.MIN_DOF_INERTIA)} kg m^2 (a point mass is "
+            "the limit of a small disk)"
+        )
+
+
 def _check_massive_nodes(
     n_nodes: int, elements: list[ShaftElement], disks: tuple, inertias: tuple = ()
 ) -> None:
@@ -366,6 +380,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     inertias = tuple(p for p in parts if isinstance(p, TorsionalInertia))
     _check_torsion_nodes(spec, elements, labels)
     _check_massive_nodes(len(z), elements, disks, inertias)
+    _check_torsional_inertia(elements, disks, inertias)
     pedestal = lambda p: None if p is None else Pedestal(p.mass, p.kx, p.ky, p.cx, p.cy)
     nodes = [_node(b.node, labels) for b in spec.bearings]
     for i, n in enumerate(nodes):

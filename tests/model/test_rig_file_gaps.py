@@ -202,3 +202,17 @@ def test_mass_stiffness_scale_covers_the_new_parts(data):
     np.testing.assert_allclose(modal(half, 0.0, n_modes=3).frequency_hz, f0, rtol=1e-9)
     mass = lambda r: [d.mass for d in r.disks] + [t.Ip for t in r.inertias]  # noqa: E731
     np.testing.assert_allclose(mass(half), 0.5 * np.array(mass(rig)), rtol=1e-12)
+
+
+def test_point_mass_on_a_massless_shaft_needs_a_polar_inertia():
+    """A point mass (Id = Ip = 0) on a massless shaft leaves the torsion without any mass:
+    refused in one line; with a small disk (1e-6 kg m^2) the Jeffcott frequency is sqrt(k/m)."""
+    data = jeffcott()
+    data["disks"][0].update(Id=0.0, Ip=0.0)
+    with pytest.raises(RigFileError, match="no disk has a polar inertia Ip"):
+        rig_from_data(data)
+    data["disks"][0].update(Id=1e-6, Ip=1e-6)
+    res = modal(rig_from_data(data), 0.0, n_modes=3)
+    k = _beam_stiffness(1.0, 0.02)
+    lateral = res.frequency_hz[np.asarray(res.kind) == "lateral"]
+    assert lateral[0] == pytest.approx(math.sqrt(k / 10.0) / (2 * math.pi), rel=1e-9)
