@@ -39,6 +39,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
+from rubsim.analysis.condensation import condense_massless, expand_states, massless_dofs
 from rubsim.assembly import SystemMatrices, assemble
 from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
@@ -92,52 +93,15 @@ def _dense_eig(system: SystemMatrices) -> tuple[np.ndarray, np.ndarray]:
     return lam, z
 
 
-@dataclass(frozen=True)
-class _Matrices:
-    M: sp.csr_array
-    C: sp.csr_array
-    K: sp.csr_array
-
-
-def _massless_dofs(M: sp.sparray) -> np.ndarray:
-    """DOF with no mass at all (a massless shaft's rotations, say): empty rows of M."""
-    return np.flatnonzero(np.asarray(abs(sp.csr_array(M)).sum(axis=1)).ravel() == 0.0)
-
-
 def _eigs_condensed(
     system: SystemMatrices, s: np.ndarray, k: int, sigma: float, v0, tol: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenpairs with the massless DOF ``s`` condensed out (exact: with no mass and no
-    damping their equations are static, ``K_ss q_s + K_sm q_m = 0``, Guyan 1965)."""
+    """Eigenpairs with the massless DOF ``s`` condensed out (:mod:`.condensation`)."""
     n = system.M.shape[0]
-    m = np.setdiff1d(np.arange(n), s)
-    C = sp.csr_array(system.C)
-    if abs(C[s][:, :]).sum() or abs(C[:, s]).sum():
-        raise ValueError(
-            f"{len(s)} DOF have no mass but damping (Rayleigh stiffness-proportional or "
-            "internal damping on a massless shaft): give them mass or leave out that damping"
-        )
-    K = sp.csc_array(system.K)
-    try:
-        T = -spla.splu(sp.csc_matrix(K[s][:, s])).solve(K[s][:, m].toarray())
-    except RuntimeError:  # exactly singular
-        raise ValueError(
-            f"{len(s)} DOF have no mass and together no stiffness either (a massless part "
-            "free to move): give it mass or hold it"
-        ) from None
-    reduced = _Matrices(
-        M=sp.csr_array(system.M)[m][:, m],
-        C=C[m][:, m],
-        K=sp.csr_array(K[m][:, m] + sp.csr_array(K[m][:, s] @ T)),
-    )
+    reduced, m, T = condense_massless(system, s)
     v0m = None if v0 is None else np.concatenate([v0[m], v0[n + m]])
     lam, Zm = _eigs(reduced, min(k, 2 * m.size - 2), sigma, v0m, tol)
-    Z = np.zeros((2 * n, Zm.shape[1]), dtype=Zm.dtype)
-    for half in (0, 1):
-        part = Zm[half * m.size:(half + 1) * m.size]
-        Z[half * n + m] = part
-        Z[half * n + s] = T @ part
-    return lam, Z
+    return lam, expand_states(Zm, m, s, T)
 
 
 def _eigs(
@@ -150,7 +114,7 @@ def _eigs(
     ARPACK stops before convergence with all ``k`` pairs converged they are used; otherwise
     it is restarted once from another vector. Massless DOF are condensed out first.
     """
-    massless = _massless_dofs(system.M)
+    massless = massless_dofs(system.M)
     if massless.size:
         return _eigs_condensed(system, massless, k, sigma, v0, tol)
     size = 2 * system.M.shape[0]
