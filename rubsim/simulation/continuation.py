@@ -27,6 +27,9 @@ SPEED_MATCH = 1e-3
 
 #: Rig fields that do not change the physics.
 _NOT_PHYSICS = ("description", "notes")
+#: Rig fields added after results files carried fingerprints: hashed only when not empty, so
+#: a rig that does not use them keeps the fingerprint of its earlier files.
+_LATER_FIELDS = ("inertias", "parts")
 
 
 def _feed(h, obj) -> None:
@@ -34,6 +37,8 @@ def _feed(h, obj) -> None:
         h.update(type(obj).__name__.encode())
         for f in dataclasses.fields(obj):
             if f.name in _NOT_PHYSICS:
+                continue
+            if f.name in _LATER_FIELDS and not getattr(obj, f.name):
                 continue
             h.update(f.name.encode())
             _feed(h, getattr(obj, f.name))

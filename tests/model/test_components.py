@@ -102,3 +102,17 @@ def test_unbalance_force_from_its_component_hook():
     a = u.me * np.exp(1j * u.phase)
     assert f[rig.dofs.rotor(u.node, "x")] == a and f[rig.dofs.rotor(u.node, "y")] == -1j * a
     assert np.count_nonzero(f) == 2
+
+
+def test_fingerprints_of_earlier_results_files_still_match():
+    """The content hash that ``--continue-from`` checks is the one results files written
+    before the component interface carry (values of the previous release), and a rig that
+    uses a new part (Rig.parts) hashes differently."""
+    from rubsim.simulation.continuation import rig_fingerprint
+
+    earlier = {"friswell_5_9_1": "017a5a8069838852", "modarot": "667e45344d11e595",
+               "two_disk": "c686b1fc2e5e1c94"}
+    for name, value in earlier.items():
+        assert rig_fingerprint(load_rig(name)) == value
+    rig = load_rig("friswell_5_9_1")
+    assert rig_fingerprint(rig.replace(parts=(GroundSpring(1, 1e4),))) != earlier["friswell_5_9_1"]
