@@ -144,7 +144,11 @@ def test_every_public_object_passes_numpydoc_validation():
     for name, codes in sorted(new.items()):
         messages = [f"{c} {m}" for c, m in errors_of(name) if c in codes]
         report.append(f"{name}: " + "; ".join(messages))
-    assert not new, "numpydoc errors (fix the docstring):\n" + "\n".join(report)
+    assert not new, (
+        "numpydoc errors: fix the docstrings (code written before this check landed may be "
+        "recorded instead: RUBSIM_DOCSTRING_DEBT=write python -m pytest tests/test_docstrings.py)"
+        ":\n" + "\n".join(report)
+    )
 
 
 def test_the_clean_areas_carry_no_debt():

@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 import xarray as xr
 
 from rubsim.analysis.static import StaticResult
-from rubsim.assembly import assemble
+from rubsim.assembly import assemble, rotating_force_vector
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
 from rubsim.units import RPM, UM, peak_to_pk_pk, si_to_micro
@@ -59,13 +59,7 @@ def unbalance_force(rig: Rig, unbalances: Sequence[Unbalance]) -> np.ndarray:
     numpy.ndarray, complex, shape (n_dof,)
         ``f_x = me e^{i phi}``, ``f_y = -i me e^{i phi}`` at each unbalance node, kg m.
     """
-    dofs = rig.dofs
-    f = np.zeros(dofs.size, complex)
-    for u in unbalances:
-        a = u.me * np.exp(1j * u.phase)
-        f[dofs.rotor(u.node, "x")] += a
-        f[dofs.rotor(u.node, "y")] += -1j * a
-    return f
+    return rotating_force_vector(unbalances, rig.dofs, 1.0)
 
 
 def _unit(name: str) -> str:
