@@ -6,17 +6,12 @@
 - Markers (pyproject.toml): ``slow`` for the longer physics checks, ``nojit`` for the small
   subset that ``.ci/run`` runs a second time with ``NUMBA_DISABLE_JIT=1``, so that coverage
   sees the numba kernels' Python source.
-- Fixtures: the built-in rigs, loaded once per session, and the synthetic rub / no-rub pair.
+- Fixtures: the built-in rigs, loaded once per session.
 """
 
 from __future__ import annotations
 
-import os
-
 import pytest
-
-#: True in the JIT-disabled run: the kernels run as plain Python, ~100x slower per step.
-JIT_DISABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0")
 
 
 @pytest.fixture(scope="session")
@@ -33,11 +28,3 @@ def two_disk():
     from rubsim.config.loader import load_rig
 
     return load_rig("two_disk")
-
-
-@pytest.fixture(scope="session")
-def synthetic_pair():
-    """(rub, no-rub) synthetic runs of tests/synthetic.py, built once."""
-    from synthetic import make_result
-
-    return make_result(rub=True), make_result(rub=False)
