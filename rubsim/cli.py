@@ -40,7 +40,7 @@ from rubsim.cli_common import (
     path_value,
     print_json,
 )
-from rubsim.units import UM
+from rubsim.units import MN_M, UM
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
@@ -385,7 +385,7 @@ def simulate(
             duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
             contact_scheme=contact, motor=motor, initial=initial, settle=settle,
             clearance=None if clearance is None else clearance * UM, friction=friction,
-            contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+            contact_stiffness=None if contact_stiffness is None else contact_stiffness * MN_M,
             record_every=record_every, record=parse_groups(record),
             allow_speed_change=allow_speed_change, static_state=static_state,
         )

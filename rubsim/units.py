@@ -28,6 +28,8 @@ UM = 1e-6
 URAD = 1e-6
 #: One millimetre per second, m/s (velocity RMS of casing vibration).
 MM_S = 1e-3
+#: One meganewton per metre, N/m (contact stiffness on the command line).
+MN_M = 1e6
 #: Peak-to-peak over peak (0-pk) amplitude of a sine.
 PK_PK_PER_PEAK = 2.0
 #: Peak over RMS of a sine.
