@@ -11,8 +11,9 @@ in rotating machinery", Shock Vib. Dig. 21(3):
 * when the run touches: contact fraction, events per revolution, contacts per rubbing arc
   and peak normal force.
 
-Every number comes from :mod:`rubsim.results` — the line amplitudes from the very spectra the
-figures draw (:func:`rubsim.results.derived.lateral_spectrum`) — and is measured the same way
+Every number comes from :mod:`rubsim.results` — at constant speed the line amplitudes are
+those of the very spectra the figures draw (:func:`rubsim.results.derived.probe_lines`) — and
+is measured the same way
 on the run and on the baseline; a symptom is *present*
 when the change passes a named threshold. A run compared with itself shows none. Without a
 baseline only absolute criteria apply (2X above 10 % of 1X, any contact); the rest read
@@ -290,8 +291,8 @@ class _Measure:
 def _lateral_measures(result: SimulationResult, settle: float | None) -> list:
     """Pk-pk, harmonic ratios and high-frequency RMS of the x and y probes of every station.
 
-    The lines are read off the probe's spectrum (:func:`derived.lateral_spectrum`, the one the
-    spectrum figures draw) with :func:`derived.line_amplitudes`.
+    The lines are those of :func:`derived.probe_lines`: at constant speed the probe's
+    spectrum (the one the spectrum figures draw), order-tracked when the speed varies.
     """
     speed = rec.mean_speed_hz(result, settle)
     fs = result.sample_rate
@@ -301,8 +302,7 @@ def _lateral_measures(result: SimulationResult, settle: float | None) -> list:
     for station in result.stations:
         for axis in _AXES:
             x = rec.lateral_um(result, station, axis, settle)
-            spec = derived.lateral_spectrum(result, station, axis, settle)
-            amp = derived.line_amplitudes(spec, speed, (1.0, *lines))
+            amp = derived.probe_lines(result, station, axis, settle, (1.0, *lines))
             out.append(_Measure(f"orbit_pp_{axis}", station, float(np.ptp(x)), "µm", "change"))
             usable = amp[0] > ORDER_REFERENCE_FLOOR_UM
             for order, a in zip(lines, amp[1:], strict=True):

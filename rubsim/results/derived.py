@@ -10,7 +10,9 @@ trimmed to :func:`spectrum_mask` — the longest leading part holding a whole nu
 its mean removed (torsion: a straight line, as a free rigid-body twist may drift), a Hann
 window and peak scaling (:func:`rubsim.signal.spectrum.amplitude_spectrum`). At constant speed
 every shaft order from ⅓X up then falls on a bin and shows its true amplitude;
-:func:`line_amplitudes` reads the lines off such a spectrum.
+:func:`line_amplitudes` reads the lines off such a spectrum, and :func:`probe_lines` gives a
+probe's lines that way (the numbers of its spectrum figure) — or, when the speed trend moves
+the lines off their bins (a run-up or coast-down), by order tracking on the shaft angle.
 """
 
 from __future__ import annotations
@@ -35,6 +37,9 @@ TWO_PI = 2.0 * np.pi
 #: Revolutions per spectrum block: whole periods of ⅓X and ½X (and so of every order kX
 #: with k a multiple of ⅙), so the sub-harmonics the symptom table reads fall on bins.
 SPECTRUM_BLOCK_REVS = 6
+#: A spectrum's lines are read at their bins while the speed trend over the record moves the
+#: highest line read by at most this many bins; beyond, they are order-fitted on the angle.
+LINE_DRIFT_BINS = 0.25
 #: Revolutions drawn on an orbit: enough to show rub's revolution-to-revolution scatter,
 #: few enough that the mean orbit stays readable.
 ORBIT_REVOLUTIONS = 10
@@ -274,6 +279,67 @@ def line_amplitudes(
         if k < f.size:
             out[j] = a[max(k - search_bins, 0):k + search_bins + 1].max()
     return out
+
+
+def lines_on_bins(result: SimulationResult, settle: float | None, top_order: float) -> bool:
+    """Whether the spectrum's lines up to ``top_order`` stay on their bins over the record.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+    top_order : float
+        Highest shaft order read.
+
+    Returns
+    -------
+    bool
+        True when the speed trend (:func:`rubsim.results.records.nominal_speed_rpm`) over
+        :func:`spectrum_mask` moves the ``top_order`` line by at most :data:`LINE_DRIFT_BINS`.
+    """
+    keep = spectrum_mask(result, settle)
+    trend = rec.nominal_speed_rpm(result, settle)[keep]
+    theta = rec.shaft_angle_rad(result, settle)[keep]
+    revolutions = (theta[-1] - theta[0]) / TWO_PI
+    mean = abs(float(np.mean(trend)))
+    if mean == 0.0:
+        return False
+    return bool(top_order * float(np.ptp(trend)) / mean * revolutions <= LINE_DRIFT_BINS)
+
+
+def probe_lines(
+    result: SimulationResult, station: str, axis: str, settle: float | None,
+    orders: Sequence[float],
+) -> NDArray[np.float64]:
+    """Amplitudes of shaft orders at one shaft probe, µm (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    station : str
+        Station label.
+    axis : {"x", "y"}
+        Probe direction.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+    orders : sequence of float
+        Shaft orders (> 0).
+
+    Returns
+    -------
+    ndarray
+        At constant speed (:func:`lines_on_bins`) the values of :func:`lateral_spectrum` (the
+        spectrum figure) at the orders' bins; when the speed varies, the order vectors'
+        magnitudes fitted on the shaft angle (:func:`order_vectors`), which follow the speed.
+    """
+    if lines_on_bins(result, settle, max(orders)):
+        speed = rec.mean_speed_hz(result, settle)
+        return line_amplitudes(lateral_spectrum(result, station, axis, settle), speed, orders)
+    x = rec.lateral_um(result, station, axis, settle)
+    return np.abs(order_vectors(x, rec.shaft_angle_rad(result, settle), orders)[0])
 
 
 # -- orbits and order fits --------------------------------------------------------------------

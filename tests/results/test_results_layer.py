@@ -77,6 +77,20 @@ def test_a_different_spectrum_path_would_not_match():
     assert abs(ratio / table["ratio_2x_x_seal"].value - 1.0) > 1e-6
 
 
+def test_lines_of_a_runup_are_order_tracked():
+    """700 -> 900 rpm over the record: the lines leave their bins (the spectrum would read 2X
+    low and invent ½X), so the table's lines follow the shaft angle and stay exact."""
+    run_up = make_result(rub=True, ramp_rpm=200.0)
+    assert derived.lines_on_bins(RUB, SETTLE, 4.0)
+    assert not derived.lines_on_bins(run_up, SETTLE, 4.0)
+    table = {s.key: s for s in symptom_table(run_up, None, SETTLE)}
+    assert table["ratio_2x_x_seal"].value == pytest.approx(15.0, abs=0.3)
+    assert table["ratio_half_x_x_seal"].value < 0.05
+    smeared = derived.line_amplitudes(derived.lateral_spectrum(run_up, "seal", "x", SETTLE),
+                                      rec.mean_speed_hz(run_up, SETTLE), (1.0, 2.0))
+    assert 100 * smeared[1] / smeared[0] < 14.0  # what reading the spectrum would give
+
+
 def test_sub_harmonics_fall_on_bins_over_six_revolution_blocks():
     """⅓X and ½X lines of a pure record are read exactly over whole 6-revolution blocks; over
     13 revolutions (½X off-bin) the Hann window would read ½X up to 15 % low."""
