@@ -12,7 +12,7 @@ in rotating machinery", Shock Vib. Dig. 21(3):
   and peak normal force.
 
 Every number comes from :mod:`rubsim.results` — at constant speed the line amplitudes are
-those of the very spectra the figures draw (:func:`rubsim.results.derived.probe_lines`) — and
+those of the very spectra the figures draw (:func:`rubsim.results.derived.lateral_lines`) — and
 is measured the same way
 on the run and on the baseline; a symptom is *present*
 when the change passes a named threshold. A run compared with itself shows none. Without a
@@ -291,7 +291,7 @@ class _Measure:
 def _lateral_measures(result: SimulationResult, settle: float | None) -> list:
     """Pk-pk, harmonic ratios and high-frequency RMS of the x and y probes of every station.
 
-    The lines are those of :func:`derived.probe_lines`: at constant speed the probe's
+    The lines are those of :func:`derived.lateral_lines`: at constant speed the probe's
     spectrum (the one the spectrum figures draw), order-tracked when the speed varies.
     """
     speed = rec.mean_speed_hz(result, settle)
@@ -299,10 +299,11 @@ def _lateral_measures(result: SimulationResult, settle: float | None) -> list:
     lines = (*HARMONIC_ORDERS, *SUBHARMONIC_ORDERS)
     f_lo = min(HIGH_FREQUENCY_START_ORDER * speed, fs / 2.0)
     out = []
+    amplitudes = derived.lateral_lines(result, settle, (1.0, *lines))
     for station in result.stations:
         for axis in _AXES:
             x = rec.lateral_um(result, station, axis, settle)
-            amp = derived.probe_lines(result, station, axis, settle, (1.0, *lines))
+            amp = amplitudes[(station, axis)]
             out.append(_Measure(f"orbit_pp_{axis}", station, float(np.ptp(x)), "µm", "change"))
             usable = amp[0] > ORDER_REFERENCE_FLOOR_UM
             for order, a in zip(lines, amp[1:], strict=True):

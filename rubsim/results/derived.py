@@ -99,6 +99,7 @@ def record_spectrum(
     settle: float | None,
     unit: str = "",
     trend: str = "mean",
+    mask: NDArray[np.bool_] | None = None,
 ) -> Spectrum:
     """The one spectrum path: a settled record of ``result`` over :func:`spectrum_mask`.
 
@@ -114,13 +115,16 @@ def record_spectrum(
         Unit of ``values``, stored with the spectrum.
     trend : {"mean", "linear"}
         What is removed before the Hann window.
+    mask : ndarray of bool, optional
+        :func:`spectrum_mask` of ``result`` and ``settle``, when the caller has it already.
 
     Returns
     -------
     Spectrum
         Peak amplitude per bin, units of ``values``.
     """
-    values = np.asarray(values, dtype=float)[spectrum_mask(result, settle)]
+    mask = spectrum_mask(result, settle) if mask is None else mask
+    values = np.asarray(values, dtype=float)[mask]
     return amplitude_spectrum(values, result.sample_rate, "hann", detrend=trend, unit=unit)
 
 
@@ -299,21 +303,68 @@ def lines_on_bins(result: SimulationResult, settle: float | None, top_order: flo
         True when the speed trend (:func:`rubsim.results.records.nominal_speed_rpm`) over
         :func:`spectrum_mask` moves the ``top_order`` line by at most :data:`LINE_DRIFT_BINS`.
     """
-    keep = spectrum_mask(result, settle)
+    theta = rec.shaft_angle_rad(result, settle)
+    keep = whole_revolutions(theta, SPECTRUM_BLOCK_REVS)
+    return _on_bins(result, settle, top_order, theta, keep)
+
+
+def _on_bins(result, settle, top_order, theta, keep) -> bool:
     trend = rec.nominal_speed_rpm(result, settle)[keep]
-    theta = rec.shaft_angle_rad(result, settle)[keep]
-    revolutions = (theta[-1] - theta[0]) / TWO_PI
+    revolutions = (theta[keep][-1] - theta[keep][0]) / TWO_PI
     mean = abs(float(np.mean(trend)))
     if mean == 0.0:
         return False
     return bool(top_order * float(np.ptp(trend)) / mean * revolutions <= LINE_DRIFT_BINS)
 
 
+def lateral_lines(
+    result: SimulationResult,
+    settle: float | None,
+    orders: Sequence[float],
+    probes: Sequence[tuple[str, str]] | None = None,
+) -> dict[tuple[str, str], NDArray[np.float64]]:
+    """Amplitudes of shaft orders at shaft probes, µm (peak).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    settle : float or None
+        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
+    orders : sequence of float
+        Shaft orders (> 0).
+    probes : sequence of (station, axis), optional
+        Default: x and y of every station.
+
+    Returns
+    -------
+    dict
+        ``{(station, axis): amplitudes}``. At constant speed (:func:`lines_on_bins`) the
+        values of :func:`lateral_spectrum` (the spectrum figure) at the orders' bins; when the
+        speed varies, the magnitudes of the order vectors fitted on the shaft angle
+        (:func:`order_vectors`), which follow the speed.
+    """
+    if probes is None:
+        probes = [(st, axis) for st in result.stations for axis in ("x", "y")]
+    theta = rec.shaft_angle_rad(result, settle)
+    keep = whole_revolutions(theta, SPECTRUM_BLOCK_REVS)
+    records = {p: rec.lateral_um(result, p[0], p[1], settle) for p in probes}
+    if not _on_bins(result, settle, max(orders), theta, keep):
+        rows = np.array(list(records.values()))
+        return dict(zip(probes, np.abs(order_vectors(rows, theta, orders)), strict=True))
+    speed = rec.mean_speed_hz(result, settle)
+    out = {}
+    for probe, x in records.items():
+        spec = record_spectrum(x, result, settle, "µm", mask=keep)
+        out[probe] = line_amplitudes(spec, speed, orders)
+    return out
+
+
 def probe_lines(
     result: SimulationResult, station: str, axis: str, settle: float | None,
     orders: Sequence[float],
 ) -> NDArray[np.float64]:
-    """Amplitudes of shaft orders at one shaft probe, µm (peak).
+    """Amplitudes of shaft orders at one shaft probe, µm (peak): :func:`lateral_lines`.
 
     Parameters
     ----------
@@ -331,15 +382,9 @@ def probe_lines(
     Returns
     -------
     ndarray
-        At constant speed (:func:`lines_on_bins`) the values of :func:`lateral_spectrum` (the
-        spectrum figure) at the orders' bins; when the speed varies, the order vectors'
-        magnitudes fitted on the shaft angle (:func:`order_vectors`), which follow the speed.
+        One amplitude per order.
     """
-    if lines_on_bins(result, settle, max(orders)):
-        speed = rec.mean_speed_hz(result, settle)
-        return line_amplitudes(lateral_spectrum(result, station, axis, settle), speed, orders)
-    x = rec.lateral_um(result, station, axis, settle)
-    return np.abs(order_vectors(x, rec.shaft_angle_rad(result, settle), orders)[0])
+    return lateral_lines(result, settle, orders, [(station, axis)])[(station, axis)]
 
 
 # -- orbits and order fits --------------------------------------------------------------------

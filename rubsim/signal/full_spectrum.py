@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 from rubsim.signal.windows import DetrendKind, WindowName, detrend_rows, enbw_hz, segments
@@ -145,7 +146,7 @@ def full_spectrum(
     if nfft < length:
         raise ValueError(f"nfft={nfft} is shorter than the segment ({length} samples)")
     w = make_window(window, length)
-    Z = np.fft.fft(segs * w, n=nfft, axis=-1)
+    Z = scipy.fft.fft(segs * w, n=nfft, axis=-1)
     amplitude = np.sqrt(np.mean(np.abs(Z) ** 2, axis=0)) / np.sum(w)
     return FullSpectrum(
         frequency_hz=np.fft.fftshift(np.fft.fftfreq(nfft, d=1.0 / fs)),
