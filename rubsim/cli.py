@@ -401,7 +401,7 @@ def simulate(
     # a streamed run is already in its file; a short one is saved now (beside, if need be)
     where, failure = (out, None) if stream_to is not None else _save_result(result, out)
     summary = result.summary(options.settle_s)
-    attrs = result.dataset.attrs
+    attrs = result.attrs
     summary["static_state"] = attrs.get("static_state", "film_equilibrium")
     if "seal_static_interference_m" in attrs:  # positive: the seal touches at rest
         summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] * 1e6

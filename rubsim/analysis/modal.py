@@ -32,16 +32,19 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-import xarray as xr
 
 from rubsim.assembly import SystemMatrices, assemble
 from rubsim.dofs import HOUSING_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: DOF groups whose kinetic-energy fraction decides the kind of a mode, in column order of
 #: ``energy_fractions``.
@@ -470,6 +473,8 @@ class ModalResult:
 
     def to_dataset(self) -> xr.Dataset:
         """The modes as an :class:`xarray.Dataset` (dims ``mode``, ``dof``, ``group``)."""
+        import xarray as xr
+
         props = _frequency_props(self.eigenvalues)
         mode = np.arange(self.n_modes)
         data = {name: ("mode", vals) for name, vals in props.items()}

@@ -32,18 +32,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-import xarray as xr
 
 from rubsim.analysis.modal import RPM
 from rubsim.analysis.static import StaticResult
 from rubsim.assembly import assemble
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 _TRANSLATIONS = ("x", "y", "z")
 
@@ -247,6 +249,8 @@ class UnbalanceResponse:
 
     def to_dataset(self) -> xr.Dataset:
         """The response as an :class:`xarray.Dataset` (dims ``speed``, ``dof``)."""
+        import xarray as xr
+
         names, units, amp = self._scaled()
         data = {
             "amplitude_0pk": (("speed", "dof"), amp, {"units": "µm (µrad for rotations)"}),

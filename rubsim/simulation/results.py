@@ -18,25 +18,33 @@ Variables (SI units, stated in each variable's ``units`` attribute):
 
 Attributes hold the rig name and content hash, the run options (JSON), the integrator's
 counters, the final state and ``complete`` (0 in a file a killed run left behind).
+
+A run just simulated holds its records as plain arrays
+(:class:`~rubsim.simulation.netcdf.RunRecords`): saving and summarising it needs no xarray;
+the ``xarray.Dataset`` is built on first use of :attr:`SimulationResult.dataset`.
 """
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rubsim.atomic import atomic_path
+from rubsim.simulation.netcdf import RunRecords
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: Files up to this size (~10 s of MODAROT at default settings) are read into memory on load;
 #: larger ones are read lazily, one variable at a time, so memory does not grow with them.
 LOAD_WHOLE_BYTES = 8 * 2**20
 
 
-def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write a dataset to NetCDF atomically: a complete file or none at all.
+def save_dataset(ds: xr.Dataset | RunRecords, path: str | Path) -> Path:
+    """Write a dataset (or a run's records) to NetCDF atomically: a complete file or none.
 
     The data go to a temporary file in the target folder, which is renamed over the target
     only once it is completely written.
@@ -51,6 +59,8 @@ def save_dataset(ds: xr.Dataset, path: str | Path) -> Path:
 def _load_partial(folder: Path) -> xr.Dataset:
     """The segments a killed streamed run left, as one dataset (records up to its last
     finished chunk, the state that chunk ended in)."""
+    import xarray as xr
+
     from rubsim.simulation.writer import segment_files
 
     segments = segment_files(folder)
@@ -80,22 +90,22 @@ def _load_partial(folder: Path) -> xr.Dataset:
 _BLOCK = 1 << 20
 
 
-def _blocks(var: xr.DataArray, start: int):
-    """A 1-D time series from index ``start`` on, in blocks (a lazily opened file is read
-    a block at a time)."""
-    n = var.sizes["time"]
+def _blocks(var, start: int):
+    """A 1-D time series (numpy array or ``xarray.DataArray``) from index ``start`` on, in
+    blocks (a lazily opened file is read a block at a time)."""
+    n = var.shape[0]
     for i in range(start, n, _BLOCK):
-        yield np.asarray(var.isel(time=slice(i, min(i + _BLOCK, n))).values)
+        yield np.asarray(var[i:min(i + _BLOCK, n)])
 
 
-def _ptp(var: xr.DataArray, start: int) -> float:
+def _ptp(var, start: int) -> float:
     lo, hi = np.inf, -np.inf
     for b in _blocks(var, start):
         lo, hi = min(lo, float(b.min())), max(hi, float(b.max()))
     return hi - lo
 
 
-def _std(var: xr.DataArray, start: int) -> float:
+def _std(var, start: int) -> float:
     """Standard deviation (float64, two passes)."""
     total, n = 0.0, 0
     for b in _blocks(var, start):
@@ -110,17 +120,49 @@ class SimulationResult:
 
     Parameters
     ----------
-    dataset : xarray.Dataset
-        The probes (see the module docstring).
+    dataset : xarray.Dataset or RunRecords
+        The probes (see the module docstring); records become a dataset on first use of
+        :attr:`dataset`.
     """
 
-    def __init__(self, dataset: xr.Dataset):
-        self.dataset = dataset
+    def __init__(self, dataset: xr.Dataset | RunRecords):
+        self._records = dataset if isinstance(dataset, RunRecords) else None
+        self._dataset = None if isinstance(dataset, RunRecords) else dataset
+
+    @property
+    def dataset(self) -> xr.Dataset:
+        """The probes as an ``xarray.Dataset`` (see the module docstring)."""
+        if self._dataset is None:  # from now on the dataset is the one copy (users edit it)
+            self._dataset, self._records = self._records.to_dataset(), None
+        return self._dataset
+
+    @dataset.setter
+    def dataset(self, value: xr.Dataset) -> None:
+        self._dataset, self._records = value, None
+
+    @property
+    def attrs(self) -> dict:
+        """The run's attributes (rig, options, counters, final state, ...)."""
+        return self._records.attrs if self._records is not None else self.dataset.attrs
+
+    def _channel(self, name: str, **where):
+        """One recorded channel along time (``station=``, ``axis=``, ``housing_dof=``
+        pick it), as a numpy array or a lazily read ``xarray.DataArray``."""
+        if self._records is None:
+            return self.dataset[name].sel(**where)
+        var = self._records.variables[name]
+        index = tuple(self._records.labels(d).index(where[d]) if d in where else slice(None)
+                      for d in var.dims)
+        return var.data[index]
+
+    def _has(self, name: str) -> bool:
+        return name in (self._records if self._records is not None else self.dataset)
 
     # -- persistence -------------------------------------------------------------------
     def save(self, path: str | Path) -> Path:
         """Save to NetCDF (written completely or not at all)."""
-        return save_dataset(self.dataset, path)
+        return save_dataset(self._records if self._records is not None else self.dataset,
+                            path)
 
     @classmethod
     def load(cls, path: str | Path) -> SimulationResult:
@@ -147,30 +189,39 @@ class SimulationResult:
     @property
     def time(self) -> np.ndarray:
         """Sample times, s."""
+        if self._records is not None:
+            return self._records["time"]
         return self.dataset["time"].values
 
     @property
     def options(self) -> dict:
         """The run options as saved."""
-        return json.loads(self.dataset.attrs.get("options", "{}"))
+        return json.loads(self.attrs.get("options", "{}"))
 
     @property
     def counters(self) -> dict:
         """The integrator's counters (steps, Newton iterations, factorisations, ...)."""
-        return json.loads(self.dataset.attrs.get("counters", "{}"))
+        return json.loads(self.attrs.get("counters", "{}"))
 
     @property
     def all_stations(self) -> list[str]:
         """Every labelled station recorded (several labels may name one node)."""
+        if self._records is not None:
+            return [str(s) for s in self._records.labels("station")]
         return [str(s) for s in self.dataset["station"].values]
 
     @property
     def stations(self) -> list[str]:
         """One station per recorded node (the first of its labels), for tables and figures."""
         names = self.all_stations
-        if "station_node" not in self.dataset.coords:
+        if self._records is not None:
+            if "station_node" not in self._records.coords:
+                return names
+            nodes = self._records["station_node"]
+        elif "station_node" not in self.dataset.coords:
             return names
-        nodes = self.dataset["station_node"].values
+        else:
+            nodes = self.dataset["station_node"].values
         seen, out = set(), []
         for name, node in zip(names, nodes):
             if int(node) not in seen:
@@ -204,10 +255,14 @@ class SimulationResult:
         """
         from rubsim.signal.contact_stats import contact_events
 
-        self.after(settle)  # raises when nothing is left
         t = self.time
-        i0 = int(np.searchsorted(t, float(t[0]) + settle))  # as after(): times >= t0
-        ds = self.dataset
+        t0 = float(t[0]) + settle
+        if t0 >= float(t[-1]):  # as after(): nothing left
+            raise ValueError(
+                f"settle time {settle} s leaves no samples (the run covers "
+                f"{t[0]:.3f}..{t[-1]:.3f} s)"
+            )
+        i0 = int(np.searchsorted(t, t0))  # as after(): times >= t0
         counters = self.counters
         out = {
             "steps": counters.get("steps"),
@@ -215,9 +270,9 @@ class SimulationResult:
             "dof": counters.get("dof"),
             "settle_s": settle,
         }
-        if "in_contact" in ds:
+        if self._has("in_contact"):
             events, touching, n, last = 0, 0, 0, None
-            for block in _blocks(ds["in_contact"], i0):
+            for block in _blocks(self._channel("in_contact"), i0):
                 flags = block.astype(np.int8)
                 # a contact under way at a block's first sample began there if the previous
                 # block ended out of contact (contact_events leaves it out)
@@ -229,27 +284,28 @@ class SimulationResult:
             out["contact_fraction"] = touching / n
             out["contact_events"] = events
             out["max_normal_force_n"] = max(float(b.max()) for b in
-                                            _blocks(ds["normal_force"], i0))
-        if "rotor_displacement" in ds:
-            rd = ds["rotor_displacement"]
+                                            _blocks(self._channel("normal_force"), i0))
+        if self._has("rotor_displacement"):
             out["orbit_pp_um"] = {
-                st: {ax: _ptp(rd.sel(station=st, axis=ax), i0) * 1e6 for ax in ("x", "y")}
+                st: {ax: _ptp(self._channel("rotor_displacement", station=st, axis=ax), i0)
+                     * 1e6 for ax in ("x", "y")}
                 for st in self.all_stations
             }
-        if "housing" in ds:
-            h = ds["housing"]
+        if self._has("housing"):
             out["housing_rms_um"] = {
-                ax: _std(h.sel(housing_dof=ax), i0) * 1e6 for ax in ("x", "y")
+                ax: _std(self._channel("housing", housing_dof=ax), i0) * 1e6 for ax in ("x", "y")
             }
-        contact_station = self.dataset.attrs.get("contact_station")
-        if contact_station and "torsion" in ds:
-            out["torsional_rms_urad"] = _std(ds["torsion"].sel(station=contact_station), i0) * 1e6
-        if "drive_speed" in ds:
+        contact_station = self.attrs.get("contact_station")
+        if contact_station and self._has("torsion"):
+            out["torsional_rms_urad"] = _std(self._channel("torsion", station=contact_station),
+                                             i0) * 1e6
+        if self._has("drive_speed"):
+            speed = self._channel("drive_speed")
             total, n = 0.0, 0
-            for b in _blocks(ds["drive_speed"], i0):
+            for b in _blocks(speed, i0):
                 total, n = total + float(np.sum(b, dtype=np.float64)), n + b.size
             out["speed_mean_rpm"] = total / n * 60 / (2 * np.pi)
-            out["speed_ripple_rpm"] = _ptp(ds["drive_speed"], i0) * 60 / (2 * np.pi)
+            out["speed_ripple_rpm"] = _ptp(speed, i0) * 60 / (2 * np.pi)
         dt = float(t[1] - t[0])
         out["duration_s"] = float(self.time[-1] - self.time[0] + dt)
         return out

@@ -12,11 +12,14 @@ import json
 import math
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rubsim.errors import ResultsFileError
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: Records a results file must hold, with their dimensions (see rubsim.simulation.results).
 REQUIRED = {
@@ -121,6 +124,8 @@ def open_results(path: str | Path, max_bytes: int | None = None,
     rubsim.errors.ResultsFileError
         Missing, not a regular file, gzip'd, unreadable, not a rubsim run, or too large.
     """
+    import xarray as xr
+
     path = Path(path)
     if not path.exists():
         raise ResultsFileError(f"{path}: no such results file")

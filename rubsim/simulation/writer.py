@@ -24,12 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+from rubsim.simulation.netcdf import TIME_CHUNK, RunRecords, netcdf4_bytes
 from rubsim.simulation.records import FILE_DTYPES, RecordPlan
 
-#: zlib level of the results files (4: about as small as 9, several times faster).
-COMPRESSION_LEVEL = 4
-#: Records per HDF5 chunk along time when a whole dataset is saved at once.
-TIME_CHUNK = 16_384
 #: Segment files in a partial folder.
 SEGMENT_GLOB = "[0-9][0-9][0-9][0-9][0-9][0-9].nc"
 
@@ -59,49 +56,41 @@ def partial_path(target: str | Path) -> Path:
     return target.with_name(f"{target.stem}.partial")
 
 
-def _encoding(ds, time_chunk: int = TIME_CHUNK) -> dict:
-    enc = {}
-    for name, var in ds.variables.items():
-        e = {}
-        if name in FILE_DTYPES:
-            e["dtype"] = FILE_DTYPES[name]
-        if "time" in var.dims:  # one channel per chunk: reading one probe reads only it
-            chunks = tuple(min(time_chunk, max(1, s)) if d == "time" else 1
-                           for d, s in zip(var.dims, var.shape))
-            e.update(zlib=True, complevel=COMPRESSION_LEVEL, shuffle=True, chunksizes=chunks)
-        if e:
-            enc[name] = e
-    return enc
-
-
-def write_netcdf4(ds, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
-    """Write a whole dataset as a compressed NetCDF4 file (time unlimited).
+def write_netcdf4(data, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
+    """Write a run's records (:class:`RunRecords` or an ``xarray.Dataset``) as a compressed
+    NetCDF4 file (time unlimited; displacements stored as float32, see ``FILE_DTYPES``).
 
     The file is built in memory and then written with plain file I/O: a write that fails
     (a full disk) raises OSError, whereas HDF5 failing to write its own file can crash the
-    process when its objects are freed (segmentation fault, h5py 3.16).
+    process when its objects are freed (segmentation fault, h5py 3.16). A dataset holding
+    variables that are neither numbers nor text (dates) is written through xarray.
     """
-    data = ds.to_netcdf(None, engine="h5netcdf", unlimited_dims=["time"],
-                        encoding=_encoding(ds, time_chunk))
+    if isinstance(data, RunRecords):
+        payload = netcdf4_bytes(data, time_chunk, FILE_DTYPES)
+    else:
+        try:
+            payload = netcdf4_bytes(RunRecords.from_dataset(data), time_chunk, FILE_DTYPES)
+        except TypeError:
+            payload = data.to_netcdf(None, engine="h5netcdf", unlimited_dims=["time"])
     with open(path, "wb") as f:
-        f.write(data)
+        f.write(payload)
 
 
-def _dataset(plan: RecordPlan, records: dict[str, np.ndarray], final: dict, attrs: dict):
-    import xarray as xr
-
+def run_records(plan: RecordPlan, records: dict[str, np.ndarray], final: dict,
+                attrs: dict) -> RunRecords:
+    """One chunk's (or a whole run's) records, the state it ends in and the file attributes
+    as :class:`RunRecords`."""
+    coords = {"time": (("time",), records["time"], {"units": "s"})}
+    for name, value in plan.coords().items():
+        dims, data = value if isinstance(value, tuple) else (name, value)
+        coords[name] = ((dims,) if isinstance(dims, str) else dims, np.asarray(data), {})
     variables = {name: (dims, records[name], plan.attrs_of(name))
                  for name, dims in plan.variables().items()}
-    coords = {"time": ("time", records["time"], {"units": "s"}), **plan.coords()}
-    ds = xr.Dataset(variables, coords=coords)
-    for name, (dims, data, a) in final.items():
-        ds[name] = (dims, data, a)
-    ds.attrs.update(attrs)
-    return ds
+    return RunRecords({**variables, **final, **coords}, coords, attrs)
 
 
 class MemorySink:
-    """Keeps every chunk in memory and builds one ``xarray.Dataset`` at the end."""
+    """Keeps every chunk in memory and joins them into one :class:`RunRecords` at the end."""
 
     def __init__(self, plan: RecordPlan):
         self.plan = plan
@@ -111,15 +100,15 @@ class MemorySink:
         """Add one chunk's records (the final state is only needed at the end)."""
         self._parts.append(records)
 
-    def finish(self, final: dict, attrs: dict):
-        """The whole run as an ``xarray.Dataset``."""
+    def finish(self, final: dict, attrs: dict) -> RunRecords:
+        """The whole run as :class:`RunRecords` (no xarray needed)."""
         if len(self._parts) == 1:
             joined = self._parts[0]
         else:
             joined = {k: np.concatenate([p[k] for p in self._parts], axis=-1)
                       for k in self._parts[0]}
         self._parts = []
-        return _dataset(self.plan, joined, final, attrs)
+        return run_records(self.plan, joined, final, attrs)
 
 
 class FileSink:
@@ -154,7 +143,7 @@ class FileSink:
         template = self._templates.get(records["time"].size)
         try:
             if template is None or not _rewrite_segment(template, tmp, records, final, attrs):
-                write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+                write_netcdf4(run_records(self.plan, records, final, attrs), tmp, self.time_chunk)
                 template = None
             os.replace(tmp, path)
         except OSError as err:  # a full disk: no half-written segment; say where the rest is

@@ -61,7 +61,13 @@ def test_results_file_written_whole_or_not_at_all(rig, tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise OSError("disk full")
 
-    monkeypatch.setattr(type(res.dataset), "to_netcdf", boom)
+    from rubsim.simulation import writer
+
+    monkeypatch.setattr(writer, "netcdf4_bytes", boom)
+    with pytest.raises(OSError):
+        res.save(target)
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(type(res.dataset), "to_netcdf", boom)  # a dataset is saved alike
     with pytest.raises(OSError):
         res.save(target)
     assert list(tmp_path.iterdir()) == []
