@@ -160,6 +160,9 @@ FRICTION = Limit("friction coefficient", 0.0, 2.0)
 REGULARISATION_VELOCITY = Limit("regularisation velocity", 1e-9, 10.0, "m/s", "mm/s")
 #: Angles (unbalance phase, contact direction, arc ends): -360 .. 360 deg.
 ANGLE = Limit("angle", -TWO_PI, TWO_PI, "rad", "deg")
+#: Width of a contact arc (end - start): 0.1 deg .. one turn. A narrower arc is numerically
+#: no contact (the contact direction of a whirling rotor moves farther in one time step).
+ARC_WIDTH = Limit("arc width", math.radians(0.1), TWO_PI, "rad", "deg")
 
 # --- rotor damping, gravity -------------------------------------------------------------------
 #: Rayleigh alpha (C = alpha M + beta K): 0 .. 1e4 1/s.

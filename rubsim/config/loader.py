@@ -239,11 +239,14 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
     else:
         radius, what = c.rotor_diameter / 2, "rotor radius (rotor_diameter / 2)"
     if abs(c.clearance) >= radius:
-        raise ValueError(
-            f"contact.clearance: {lim.fmt(c.clearance)} m is larger than the {what} "
-            f"({lim.fmt(radius * 1e3)} mm); bare numbers are SI metres: write "
-            f"\"{lim.fmt(c.clearance)} um\"?"
-        )
+        given = f"{lim.fmt(c.clearance)} m ({lim.fmt(c.clearance * 1e3)} mm)"
+        what_is = (f"is an interference (a clearance <= 0 is a preload) deeper than the {what}"
+                   if c.clearance < 0 else f"is larger than the {what}")
+        hint = ""
+        if c._clearance_bare and abs(c.clearance) * 1e-6 < radius:
+            hint = f"; bare numbers are SI metres: write \"{lim.fmt(c.clearance)} um\"?"
+        raise ValueError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
+                         + hint)
     if c.clearance <= 0:
         what = (
             f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "

@@ -20,6 +20,7 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PrivateAttr,
     StrictInt,
     Tag,
     model_validator,
@@ -375,15 +376,27 @@ class ContactSpec(_Strict):
     reference: Literal["static", "bearing_line"] = "static"
     offset: Annotated[list[Offset], Field(min_length=2, max_length=2)] = [0.0, 0.0]
 
+    #: Whether ``clearance`` was a bare number (read as metres), for the loader's hints.
+    _clearance_bare: bool = PrivateAttr(default=False)
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _remember_bare_clearance(cls, data, handler):
+        spec = handler(data)
+        if isinstance(data, dict) and "clearance" in data:
+            spec._clearance_bare = _is_bare(data["clearance"])
+        return spec
+
     @model_validator(mode="after")
     def _arc(self):
         start, end = self.arc
-        width = end - start
-        if not 0 < width <= lim.TWO_PI * (1 + 1e-12):
+        width, wide = end - start, lim.ARC_WIDTH
+        if not wide.lo <= width <= wide.hi * (1 + 1e-12):
             raise ValueError(
                 f"arc [{lim.fmt(start)}, {lim.fmt(end)}] rad has width {lim.fmt(width)} rad: it "
-                "must run from start to a larger end, at most one turn (2 pi) wide (a zero or "
-                "negative width would switch the rub off)"
+                f"must run from start to a larger end, {lim.fmt(math.degrees(wide.lo))} deg "
+                "to one turn (2 pi) wide (a narrower or negative width would switch the rub "
+                "off)"
             )
         return self
 

@@ -186,13 +186,31 @@ def test_clearance_larger_than_the_shaft_radius_is_refused():
     with pytest.raises(RigFileError) as err:
         _load(data)
     msg = str(err.value)
-    assert "contact.clearance: 0.05 m is larger than the shaft radius (25 mm)" in msg
+    assert "contact.clearance: 0.05 m (50 mm) is larger than the shaft radius (25 mm)" in msg
     assert 'bare numbers are SI metres: write "0.05 um"?' in msg
     data = _set(_base("two_disk"), ("contact", "clearance"), "2")
     with pytest.raises(RigFileError, match=r'contact\.clearance: 2 m .*write "2 um"\?'):
         _load(data)
     assert _load(_set(_base("two_disk"), ("contact", "clearance"), "0.5 um")).contact.clearance \
         == pytest.approx(5e-7)
+
+
+@pytest.mark.parametrize(
+    ("given", "says", "hint"),
+    [("-30 mm", "-0.03 m (-30 mm) is an interference (a clearance <= 0 is a preload) deeper "
+      "than the shaft radius (25 mm)", False),
+     ("30 mm", "0.03 m (30 mm) is larger than the shaft radius (25 mm)", False),
+     ("-0.03", "-0.03 m (-30 mm) is an interference", True)],
+)
+def test_implausible_clearance_is_explained_as_given(given, says, hint):
+    """A value given with its unit gets no "bare numbers are SI" hint (issue 9: "-30 mm" was
+    told to write "-0.03 um"); a negative one is explained as the interference it is."""
+    with pytest.raises(RigFileError) as err:
+        _load(_set(_base("two_disk"), ("contact", "clearance"), given))
+    msg = str(err.value)
+    assert f"contact.clearance: {says}" in msg
+    assert ("bare numbers are SI metres" in msg) == hint
+    assert "\n" not in msg
 
 
 def test_bearing_clearance_must_be_small_against_the_journal():
@@ -226,10 +244,12 @@ def test_geometric_disks_satisfy_the_inertia_inequality(h):
 @pytest.mark.parametrize(
     ("arc", "ok"),
     [(["0 deg", "0 deg"], False), (["90 deg", "-90 deg"], False), ([-3.0, 3.2], True),
-     (["-180 deg", "180 deg"], True), (["-180 deg", "200 deg"], False)],
+     (["-180 deg", "180 deg"], True), (["-180 deg", "200 deg"], False),
+     ([0.0, 1e-11], False), (["10 deg", "10.05 deg"], False), (["10 deg", "10.1 deg"], True)],
 )
 def test_contact_arc_needs_a_positive_width_of_at_most_one_turn(arc, ok):
-    """A zero-width arc would silently switch the rub off."""
+    """A zero-width arc, or one numerically zero (1e-11 rad, narrower than 0.1 deg), would
+    silently switch the rub off."""
     data = _base("two_disk")
     data["contact"] = {**data["contact"], "kind": "arc", "arc": arc}
     if ok:
