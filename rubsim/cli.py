@@ -9,6 +9,7 @@ not be written where asked is written elsewhere and exits with code 4; a bug is 
 
 from __future__ import annotations
 
+import math
 import os
 
 # Small sparse eigen-problems run far slower with multi-threaded BLAS (ARPACK calls many tiny
@@ -40,6 +41,8 @@ from rubsim.cli_common import (
     path_value,
     print_json,
 )
+from rubsim.config import limits as lim
+from rubsim.errors import InputError
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
@@ -281,6 +284,63 @@ def _station(rig, node: str):
     return n - 1
 
 
+#: The ``simulate`` option that sets each RunOptions field (messages name the option).
+SIMULATE_OPTIONS = {
+    "duration": "--duration", "dt": "--dt", "speed": "--speed", "profile": "--runup",
+    "settle": "--settle", "clearance": "--clearance", "contact_stiffness": "--contact-stiffness",
+    "friction": "--friction", "record_every": "--record-every", "record": "--record",
+    "contact_scheme": "--contact", "motor": "--motor", "initial": "--initial",
+    "static_state": "--static-state",
+}
+#: Units of the options whose value RunOptions holds in SI (the message shows both).
+_GIVEN_UNITS = {"--clearance": "µm", "--contact-stiffness": "MN/m"}
+
+
+def option_error(err: Exception, given: dict | None = None,
+                 record_rate: float | None = None) -> UsageError:
+    """A RunOptions message (``friction: ...``) as the command line's (``--friction: ...``).
+
+    ``given`` holds the values of options given in other units than RunOptions' SI ones
+    (shown beside the option); ``record_rate`` names ``--record-rate`` where it set
+    ``record_every``.
+    """
+    field, sep, rest = str(err).partition(": ")
+    option = SIMULATE_OPTIONS.get(field.strip())
+    if not sep or option is None:
+        return UsageError(str(err))
+    if option == "--record-every" and record_rate is not None:
+        option = f"--record-rate {record_rate:g}"
+    value = (given or {}).get(option)
+    if value is not None:
+        option = f"{option} {value:g} {_GIVEN_UNITS[option]}"
+    return UsageError(f"{option}: {rest}")
+
+
+def steps_per_record(rate_hz: float, dt: float) -> int:
+    """``--record-rate HZ`` as the stride ``--record-every N``: N = 1 / (rate dt), whole.
+
+    Raises
+    ------
+    UsageError
+        A rate that is not positive, above 1/dt, or not 1/dt divided by a whole number (the
+        nearest rates that are, are named).
+    """
+    full = 1.0 / dt
+    if not rate_hz > 0:
+        raise UsageError(f"--record-rate {rate_hz:g}: give a rate > 0 Hz")
+    if rate_hz > full * (1 + 1e-9):
+        raise UsageError(f"--record-rate {rate_hz:g}: at most {full:g} Hz, every step of "
+                         f"--dt {dt:g} s")
+    n = full / rate_hz
+    if abs(n - round(n)) > 1e-6 * n:
+        lo, hi = max(1, math.floor(n)), math.ceil(n)
+        raise UsageError(
+            f"--record-rate {rate_hz:g}: records are every N-th step of --dt {dt:g} s, i.e. "
+            f"{full:g}/N Hz; give {full / lo:g} (N = {lo}) or {full / hi:g} (N = {hi})"
+        )
+    return round(n)
+
+
 @app.command()
 @clean_errors
 def simulate(
@@ -333,9 +393,14 @@ def simulate(
         bool, typer.Option("--summary-json", help="Print the run's summary as one JSON object.")
     ] = False,
     record_every: Annotated[
-        int, typer.Option("--record-every", parser=WHOLE_NUMBER,
-                          help="Keep every N-th step (default 1: all).")
-    ] = 1,
+        int | None, typer.Option("--record-every", parser=WHOLE_NUMBER,
+                                 help="Keep every N-th step (default 1: all).")
+    ] = None,
+    record_rate: Annotated[
+        float | None, typer.Option("--record-rate", parser=NUMBER,
+                                   help="Records per second, Hz (instead of --record-every: "
+                                   "1/dt divided by a whole number).")
+    ] = None,
     record: Annotated[
         str, typer.Option("--record", help="Probe groups: all, or some of rotor,torsion,"
                           "housing,contact,speed,motor.")
@@ -366,23 +431,33 @@ def simulate(
         check_speed(a, "--runup START")
         check_speed(b, "--runup STOP")
         profile = ((0.0, duration), (a, b))
+    if record_every is not None and record_rate is not None:
+        raise UsageError("give --record-every N or --record-rate HZ, not both")
+    # RunOptions names its fields in its messages; the user reads the options given
+    given = {"--clearance": clearance, "--contact-stiffness": contact_stiffness}
     try:
+        if record_rate is not None:
+            lim.DT.check(dt, "dt")  # before the rate is turned into steps of it
+        every = record_every if record_rate is None else steps_per_record(record_rate, dt)
         options = RunOptions(
             duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
             contact_scheme=contact, motor=motor, initial=initial, settle=settle,
             clearance=None if clearance is None else clearance * 1e-6, friction=friction,
             contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
-            record_every=record_every, record=parse_groups(record),
+            record_every=1 if every is None else every, record=parse_groups(record),
             allow_speed_change=allow_speed_change, static_state=static_state,
         )
-    except ValueError as err:  # RunOptions validates the values: each message names one
-        raise UsageError(str(err)) from None
+    except InputError as err:
+        raise option_error(err, given, record_rate) from None
     if out is not None:
         from rubsim.atomic import check_output_file
 
         check_output_file(out, "--out")
     the_rig = load_rig(rig)
-    options.check_rig(the_rig)
+    try:
+        options.check_rig(the_rig)
+    except InputError as err:
+        raise option_error(err, given) from None
     previous = None
     if continue_from is not None:
         from rubsim.simulation.results import SimulationResult

@@ -102,12 +102,14 @@ def test_linear_commands_never_crash(command, speed, modes, speeds, node):
     friction=st.one_of(st.none(), _value(st.floats(0, 1))),
     runup=st.one_of(st.none(), st.tuples(_value(st.floats(300, 2000)),
                                          _value(st.floats(300, 2000))).map(":".join)),
+    record_rate=st.one_of(st.none(), _value(st.floats(100, 20000))),
 )
-def test_simulate_never_crashes(speed, duration, dt, settle, clearance, friction, runup):
+def test_simulate_never_crashes(speed, duration, dt, settle, clearance, friction, runup,
+                                record_rate):
     args = ["simulate", "two_disk", "--duration", duration, "--dt", dt]
     args += ["--runup", runup] if runup is not None else ["--speed", speed]
     for name, value in (("--settle", settle), ("--clearance", clearance),
-                        ("--friction", friction)):
+                        ("--friction", friction), ("--record-rate", record_rate)):
         if value is not None:
             args += [name, value]
     _check(args)
