@@ -416,7 +416,9 @@ def simulate(
     from rubsim.simulation.budget import STREAM_MIN_STEPS
     from rubsim.simulation.options import RunOptions
     from rubsim.simulation.records import parse_groups
+    from rubsim.simulation.results import SimulationResult
     from rubsim.simulation.run import simulate as run_simulation
+    from rubsim.simulation.writer import RecordsKept
 
     if (speed is None) == (runup is None):
         raise UsageError("give --speed RPM or --runup START:STOP")
@@ -460,7 +462,6 @@ def simulate(
         raise option_error(err, given) from None
     previous = None
     if continue_from is not None:
-        from rubsim.simulation.results import SimulationResult
         from rubsim.simulation.results_file import check_continuable
 
         previous = SimulationResult.load(continue_from)
@@ -473,8 +474,11 @@ def simulate(
     except SimulationDiverged as err:
         sys.stderr.write(f"error: {err}\n")
         raise SystemExit(EXIT_DIVERGED) from None
-    # a streamed run is already in its file; a short one is saved now (beside, if need be)
-    where, failure = (out, None) if stream_to is not None else _save_result(result, out)
+    except RecordsKept as err:  # finished, but the segments could not be joined into --out
+        result, where, failure = SimulationResult.load(err.folder), None, err
+    else:
+        # a streamed run is already in its file; a short one is saved now (beside, if need be)
+        where, failure = (out, None) if stream_to is not None else _save_result(result, out)
     summary = result.summary(options.settle_s)
     attrs = result.attrs
     summary["static_state"] = attrs.get("static_state", "film_equilibrium")
@@ -485,6 +489,10 @@ def simulate(
     else:
         _print_summary(summary, where)
     if failure is not None:
+        if isinstance(failure, RecordsKept):  # its message says where the records are
+            sys.stderr.write(f"error: could not write {out} ({os_error_line(failure)}; "
+                             f"rubsim report and --continue-from read that folder)\n")
+            raise SystemExit(EXIT_NOT_SAVED)
         kept = (f"the results were written to {where} instead" if where is not None else
                 "nor could a copy be written in the current or the temporary folder; only the "
                 "summary is left")

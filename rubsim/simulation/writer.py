@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -160,15 +162,22 @@ class FileSink:
 
         Raises
         ------
-        OSError
-            The target could not be written; the segments are kept and the message says
-            where.
+        RecordsKept
+            The target could not be written (an OSError); the segments are kept, the message
+            and ``RecordsKept.folder`` say where.
         """
+        ignored = sys.unraisablehook  # h5py reports failed HDF5 writes again as it frees
+        sys.unraisablehook = lambda unraisable: None  # its objects: the error below says it
         try:
             self._join(final, attrs)
-        except OSError as err:  # the records stay readable in the segments
-            raise OSError(err.errno, f"{err.strerror or err}; the run's records are kept in "
-                          f"{self.folder}") from None
+        except (OSError, RuntimeError) as err:  # h5py raises RuntimeError for failed writes
+            code, reason = _system_error(err)
+            kept = RecordsKept(code, f"{reason}; the run's records are kept in {self.folder}",
+                               os.fspath(self.target))
+            kept.folder = self.folder
+            raise kept from None
+        finally:
+            sys.unraisablehook = ignored
         shutil.rmtree(self.folder, ignore_errors=True)
         return self.target
 
@@ -178,15 +187,16 @@ class FileSink:
         from rubsim.atomic import atomic_path
 
         # HDF5 that runs out of disk in the middle of the join can crash the process
-        # (segfault): refuse first, while the segments are intact (a disk filled by others
-        # during the join itself is not covered)
-        need = int(JOIN_SPACE_FACTOR * sum(s.stat().st_size for s in self.segments))
+        # (segfault): refuse first, while the segments are intact, then reserve the space
+        # so that a disk filled by others during the join cannot fail HDF5's writes
+        need = int(JOIN_SPACE_FACTOR * sum(s.stat().st_size for s in self.segments)) + 2**20
         free = shutil.disk_usage(self.target.parent).free
         if free < need:
             raise OSError(errno.ENOSPC, f"No space left on device to join the records "
                           f"({need / 1e6:.3g} MB needed, {free / 1e6:.3g} MB free)",
                           os.fspath(self.target))
         with atomic_path(self.target) as tmp:
+            reserve_space(tmp, need)
             join_segments(self.segments, tmp)
             with h5netcdf.File(tmp, "a") as f:
                 for name, (_dims, data, _a) in final.items():
@@ -198,6 +208,58 @@ class FileSink:
                 os.fsync(fd)
             finally:
                 os.close(fd)
+
+
+def _system_error(err: Exception) -> tuple[int, str]:
+    """errno and reason of an OSError, or of HDF5's failed write inside an h5py error."""
+    if isinstance(err, OSError) and err.strerror:
+        return err.errno or errno.EIO, err.strerror
+    text = " ".join(str(err).split())
+    found = re.search(r"errno = (\d+), error message = '([^']*)'", text)
+    if found:
+        return int(found.group(1)), found.group(2)
+    return errno.EIO, text[:200]
+
+
+class RecordsKept(OSError):
+    """A finished streamed run whose target could not be written; ``folder`` holds its
+    records (the segments, readable as one run and continued from)."""
+
+    folder: Path
+
+
+def reserve_space(path: Path, size: int) -> None:
+    """Allocate ``size`` bytes of disk to the (empty) file ``path`` before HDF5 writes it.
+
+    A full disk then fails here, with an OSError, instead of inside HDF5 (which can crash
+    the process). Where the file system cannot preallocate, zeros are written instead.
+    (A copy-on-write file system may still need new blocks when HDF5 overwrites them.)
+    """
+    fd = os.open(path, os.O_RDWR)
+    try:
+        try:
+            os.posix_fallocate(fd, 0, size)
+            return
+        except AttributeError:  # no posix_fallocate on this system
+            pass
+        except OSError as err:
+            if err.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS):
+                raise
+        block = bytes(1 << 20)
+        for start in range(0, size, len(block)):
+            os.write(fd, block[: min(len(block), size - start)])
+    except OSError as err:
+        err.filename = os.fspath(path)
+        raise
+    finally:
+        os.close(fd)
+
+
+def _copy_into(source: Path, target: Path) -> None:
+    """Copy a file's bytes into the start of ``target`` (an existing one keeps its reserved
+    space)."""
+    with open(source, "rb") as src, open(target, "r+b" if target.exists() else "wb") as dst:
+        shutil.copyfileobj(src, dst, 1 << 20)
 
 
 def segment_files(folder: str | Path) -> list[Path]:
@@ -254,7 +316,7 @@ def join_segments(segments: list[Path], out: str | Path) -> None:
     """
     import h5py
 
-    shutil.copyfile(segments[0], out)
+    _copy_into(segments[0], Path(out))  # HDF5 cuts the file to its own end when it closes it
     if len(segments) == 1:
         return
     with h5py.File(out, "r+") as f:

@@ -228,6 +228,7 @@ def test_join_refused_on_a_disk_too_full_keeps_the_segments(rig, tmp_path, monke
     assert err.value.errno == errno.ENOSPC
     assert "to join the records" in str(err.value) and "kept in" in str(err.value)
     folder = partial_path(target)
+    assert isinstance(err.value, writer.RecordsKept) and err.value.folder == folder
     assert not target.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part")]
     assert SimulationResult.load(folder).time[-1] == pytest.approx(0.45)
