@@ -16,6 +16,7 @@ import scipy.sparse as sp
 from rubsim.dofs import DofMap
 from rubsim.elements.rotor import assemble_rotor
 from rubsim.elements.shaft import internal_damping
+from rubsim.errors import InputError
 from rubsim.model.rig import Rig
 
 
@@ -127,7 +128,7 @@ def bearing_coupling(rig: Rig, speed: float) -> tuple[sp.csr_array, sp.csr_array
             Kb, Cb = b.model.coefficients(speed)
         except ValueError as err:  # name the bearing and the speed in the one-line error
             name = b.name or f"bearing{i + 1}"
-            raise ValueError(f"{name} at {speed * 30 / np.pi:.6g} rpm: {err}") from None
+            raise InputError(f"{name} at {speed * 30 / np.pi:.6g} rpm: {err}") from None
         j = [dofs.rotor(b.node, "x"), dofs.rotor(b.node, "y")]
         pairs = [(j, j, 1.0)]
         if b.pedestal is not None:

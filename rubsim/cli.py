@@ -591,7 +591,10 @@ def report(
     if settle is not None:
         for r in (result, base) if base is not None else (result,):
             t = r.time
-            check_settle(settle, float(t[-1] - t[0]))
+            try:
+                check_settle(settle, float(t[-1] - t[0]))
+            except InputError as err:
+                raise UsageError(f"--{err}") from None  # "settle: ..." names --settle
     path = write_report(result, baseline=base, out_dir=out, settle=settle)
     if json_out:
         print_json(report_json(result, baseline=base, settle=settle))
@@ -638,12 +641,19 @@ def paper(
     if contact not in ("both", *SCHEMES):
         raise UsageError(f"--contact must be both, implicit or explicit, got {contact!r}")
     schemes = SCHEMES if contact == "both" else (contact,)
-    check_settle(settle, duration)
+    try:
+        check_settle(settle, duration)
+    except InputError as err:
+        raise UsageError(f"--{err}") from None  # "settle: ..." names --settle
+    if workers < 1:
+        raise UsageError(f"--workers {workers}: give 1 or more")
     try:
         opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
                             contact_schemes=schemes)
-    except ValueError as err:  # StudyOptions validates the values: each message names one
-        raise UsageError(str(err)) from None
+    except InputError as err:  # StudyOptions validates the values: each message names one
+        field, sep, rest = str(err).partition(": ")
+        raise UsageError(f"--{field.replace('_', '-')}: {rest}" if sep and " " not in field
+                         else str(err)) from None
     target = check_output_dir(out, "--out")
     console = _console()
     if not json_out:

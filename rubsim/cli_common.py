@@ -310,13 +310,14 @@ def os_error_line(err: Exception) -> str:
 def clean_errors(func: Callable) -> Callable:
     """Turn the project's input errors into one line on stderr and exit code 2.
 
-    Caught: :class:`rubsim.errors.InputError` (and its subclasses :class:`UsageError`,
-    :class:`rubsim.errors.ResultsFileError`, :class:`rubsim.errors.OutputPathError`), the rig
-    loader's ``RigFileError``, and ``OSError`` (a file the system refused: full disk,
-    permission, ...). Anything else is a bug: one ``error: internal error`` line, exit code 1.
-    Set ``RUBSIM_DEBUG=1`` to see the traceback instead.
+    Caught: :class:`rubsim.errors.InputError` and its subclasses (:class:`UsageError`, the rig
+    loader's ``RigFileError``, :class:`rubsim.errors.ResultsFileError`,
+    :class:`rubsim.errors.OutputPathError`), a pydantic ``ValidationError`` (a schema's
+    verdict), and ``OSError`` (a file the system refused: full disk, permission, ...).
+    Anything else — a ValueError, KeyError or IndexError included — is a bug: one
+    ``error: internal error`` line, exit code 1. Set ``RUBSIM_DEBUG=1`` to see the traceback
+    instead.
     """
-    from rubsim.config.loader import RigFileError
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
@@ -324,7 +325,7 @@ def clean_errors(func: Callable) -> Callable:
             return func(*args, **kwargs)
         try:
             return func(*args, **kwargs)
-        except (InputError, RigFileError) as err:
+        except InputError as err:
             sys.stderr.write(f"error: {' '.join(str(err).split())}\n")
             raise SystemExit(EXIT_INPUT) from None
         except OSError as err:
@@ -336,6 +337,9 @@ def clean_errors(func: Callable) -> Callable:
             sys.stderr.write("error: out of memory; use a shorter run or fewer points\n")
             raise SystemExit(EXIT_INTERNAL) from None
         except Exception as err:  # noqa: BLE001 -- a bug: say so, briefly
+            if _is_validation_error(err):
+                sys.stderr.write(f"error: {' '.join(str(err).split())}\n")
+                raise SystemExit(EXIT_INPUT) from None
             what = " ".join(f"{type(err).__name__}: {err}".split())[:300]
             sys.stderr.write(
                 f"error: internal error ({what}); this is a bug in rubsim — rerun with "
@@ -344,3 +348,9 @@ def clean_errors(func: Callable) -> Callable:
             raise SystemExit(EXIT_INTERNAL) from None
 
     return wrapper
+
+
+def _is_validation_error(err: Exception) -> bool:
+    """A pydantic ``ValidationError`` (checked only if pydantic was imported at all)."""
+    pydantic = sys.modules.get("pydantic")
+    return pydantic is not None and isinstance(err, pydantic.ValidationError)

@@ -26,6 +26,7 @@ import scipy.sparse.linalg as spla
 
 from rubsim.assembly import assemble, gravity_vector
 from rubsim.elements.rotor import assemble_rotor
+from rubsim.errors import InputError
 from rubsim.model.rig import STATIC_STATES, Rig
 
 
@@ -97,12 +98,12 @@ def check_supported(rig: Rig) -> None:
                 names.append(b.name or f"bearing{i + 1}")
         coeff = f"k{axis}{axis}"
         if not arms:
-            raise ValueError(
+            raise InputError(
                 f"the rotor is not supported {words[axis]}: no bearing has {coeff} > 0, so the "
                 "static stiffness is singular (the rotor is a mechanism)"
             )
         if np.ptp(arms) <= 1e-9 * span:
-            raise ValueError(
+            raise InputError(
                 f"the rotor is not supported {words[axis]}: only {', '.join(names)} "
                 f"({coeff} > 0) hold it, at one axial position of the rigid rotor, so it can "
                 "tilt freely; it needs supports at two axial positions in each direction"
@@ -123,7 +124,7 @@ def support_reactions(rig: Rig) -> np.ndarray:
         If fewer than two bearings support the rotor.
     """
     if len(rig.bearings) < 2:
-        raise ValueError("the static bearing loads need at least two bearings")
+        raise InputError("the static bearing loads need at least two bearings")
     rot = assemble_rotor(rig.n_nodes, rig.elements, rig.disks, rig.couplings)
     n = 5 * rig.n_nodes
     f = rotor_weight_vector(rig)
@@ -172,7 +173,7 @@ class StaticResult:
 def _state(rig: Rig, static_state: str | None) -> str:
     state = rig.static_state if static_state is None else static_state
     if state not in STATIC_STATES:
-        raise ValueError(f"static_state {state!r}: must be one of {', '.join(STATIC_STATES)}")
+        raise InputError(f"static_state {state!r}: must be one of {', '.join(STATIC_STATES)}")
     return state
 
 
@@ -313,7 +314,7 @@ def bearing_line_at(
         (x, y) of the line at the node's axial position, m.
     """
     if len(rig.bearings) < 2:
-        raise ValueError("the bearing line needs at least two bearings")
+        raise InputError("the bearing line needs at least two bearings")
     if static is None:
         static = static_deflection(rig, speed, static_state)
     dofs, q = rig.dofs, static.displacement
@@ -455,9 +456,9 @@ def seal_interference(
     """
     c = rig.contact
     if c is None:
-        raise ValueError(f"rig {rig.name!r} has no [contact]")
+        raise InputError(f"rig {rig.name!r} has no [contact]")
     if c.reference not in ("static", "bearing_line"):
-        raise ValueError(f"contact.reference {c.reference!r}: must be static or bearing_line")
+        raise InputError(f"contact.reference {c.reference!r}: must be static or bearing_line")
     state = _state(rig, static_state)
     static = static_deflection(rig, speed, state)
     dofs, q = rig.dofs, static.displacement

@@ -18,6 +18,7 @@ from rubsim.config import limits as lim
 from rubsim.config import schema as s
 from rubsim.elements.bearings import ConstantBearing, ShortJournalBearing, TabulatedBearing
 from rubsim.elements.disk import disk_inertia_from_geometry
+from rubsim.errors import InputError
 from rubsim.model.components import (
     Coupling,
     Disk,
@@ -36,7 +37,7 @@ MAX_RIG_FILE_BYTES = 4 * 1024 * 1024
 _UNION_TAGS = {"beam", "coupling"}
 
 
-class RigFileError(ValueError):
+class RigFileError(InputError):
     """A rig file that cannot be used; the message names the field and the reason."""
 
 
@@ -141,7 +142,7 @@ def rig_from_data(data: dict, where: str = "rig file") -> Rig:
     spec = parse_rig(data, where)
     try:
         return build_rig(spec)
-    except ValueError as err:
+    except InputError as err:  # a rule between fields; any other error is a bug
         raise RigFileError(f"{where}: {err}") from None
 
 
@@ -185,7 +186,7 @@ def _disk(d: s.DiskSpec, labels: dict[str, int], spec: s.RigFile) -> Disk:
         rho = next(m.rho for m in spec.materials if m.name == d.material)
     m, Id, Ip = disk_inertia_from_geometry(d.outer_diameter, d.inner_diameter, d.thickness, rho)
     if not lim.MASS.lo <= m <= lim.MASS.hi:
-        raise ValueError(f"its geometry gives a mass of {lim.fmt(m)} kg, outside {lim.MASS.allowed}")
+        raise InputError(f"its geometry gives a mass of {lim.fmt(m)} kg, outside {lim.MASS.allowed}")
     return Disk(node, m, Id, Ip)
 
 
@@ -220,18 +221,19 @@ def _housing(h: s.HousingSpec, seal_radius: float) -> Housing:
 
 
 def _field(where: str, build, *args):
-    """Call ``build(*args)``; a ValueError it raises is prefixed with the rig-file field."""
+    """Call ``build(*args)``; a ValueError it raises (a constructor's check of its
+    parameters) is an InputError prefixed with the rig-file field."""
     try:
         return build(*args)
     except ValueError as err:
-        raise ValueError(f"{where}: {err}") from None
+        raise InputError(f"{where}: {err}") from None
 
 
 def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
     if c.rotor_diameter is None:
         diameters = [e.outer_diameter for e in rig.elements if e.node in (node, node - 1)]
         if not diameters:
-            raise ValueError(
+            raise InputError(
                 f"contact.node: {rig.node_label(node)} has no shaft element (only a coupling); "
                 "give contact.rotor_diameter"
             )
@@ -245,7 +247,7 @@ def _contact(c: s.ContactSpec, node: int, rig: Rig) -> Contact:
         hint = ""
         if c._clearance_bare and abs(c.clearance) * 1e-6 < radius:
             hint = f"; bare numbers are SI metres: write \"{lim.fmt(c.clearance)} um\"?"
-        raise ValueError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
+        raise InputError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
                          + hint)
     if c.clearance <= 0:
         what = (
@@ -284,7 +286,7 @@ def _check_massive_nodes(n_nodes: int, elements: list[ShaftElement], disks: tupl
             continue
         here = [(i, d) for i, d in enumerate(disks) if d.node == node]
         if not here:
-            raise ValueError(
+            raise InputError(
                 f"shaft: node {node + 1} is joined only by couplings and carries no disk, so "
                 "its DOF would have no mass; put a disk (e.g. the motor's inertia) there"
             )
@@ -292,7 +294,7 @@ def _check_massive_nodes(n_nodes: int, elements: list[ShaftElement], disks: tupl
                             ("Ip", lim.MIN_DOF_INERTIA)):
             if sum(getattr(d, what) for _, d in here) < least:
                 i = here[0][0]
-                raise ValueError(
+                raise InputError(
                     f"disks.{i + 1}.{what}: node {node + 1} is joined only by couplings, so its "
                     f"disk must give it a positive {what}, at least {lim.fmt(least)} (else that "
                     "DOF has no mass)"
@@ -312,7 +314,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     labels = {k: v - 1 for k, v in spec.labels.items()}
     elements, couplings, z = _shaft(spec)
     if z[-1] > lim.LENGTH.hi:
-        raise ValueError(
+        raise InputError(
             f"shaft: the sections add up to {lim.fmt(z[-1])} m, longer than "
             f"{lim.fmt(lim.LENGTH.hi)} m"
         )
@@ -324,7 +326,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     nodes = [_node(b.node, labels) for b in spec.bearings]
     for i, n in enumerate(nodes):
         if n in nodes[:i]:
-            raise ValueError(
+            raise InputError(
                 f"bearings.{i + 1}.node: on the same node as bearings.{nodes.index(n) + 1}"
             )
     rigid = tuple(
@@ -345,7 +347,7 @@ def build_rig(spec: s.RigFile) -> Rig:
         notes=dict(spec.notes),
     )
     if len(nodes) < 2:
-        raise ValueError(
+        raise InputError(
             f"bearings: {len(nodes)} given; the rotor needs at least two bearings to stand on"
         )
     needs_load = [b.type == "short_journal" and b.load == "auto" for b in spec.bearings]
@@ -354,7 +356,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     for i, (n, b) in enumerate(zip(nodes, spec.bearings)):
         load = loads[i] if b.load == "auto" else b.load
         if b.type == "short_journal" and not load > 0:
-            raise ValueError(
+            raise InputError(
                 f"bearings.{i + 1}.load: the static load from the weight is {load:.1f} N, not "
                 "positive (the rotor lifts off this bearing, or gravity is 0); give load "
                 "explicitly"

@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rubsim.atomic import atomic_path
+from rubsim.errors import InputError, ResultsFileError
 from rubsim.simulation.netcdf import RunRecords
 
 if TYPE_CHECKING:
@@ -65,14 +66,14 @@ def _load_partial(folder: Path) -> xr.Dataset:
 
     segments = segment_files(folder)
     if not segments:
-        raise ValueError(f"{folder}: a folder without results segments")
+        raise ResultsFileError(f"{folder}: a folder without results segments")
     parts = []
     try:
         for seg in segments:
             with xr.open_dataset(seg, engine="h5netcdf") as ds:
                 parts.append(ds.load())
     except (OSError, ValueError, TypeError, KeyError) as err:
-        raise ValueError(f"{seg}: not a rubsim results segment ({err})") from None
+        raise ResultsFileError(f"{seg}: not a rubsim results segment ({err})") from None
     timed = [n for n, v in parts[0].data_vars.items() if "time" in v.dims]
     ds = xr.concat([p[timed] for p in parts], dim="time", data_vars="all",
                    coords="minimal", compat="override", combine_attrs="override")
@@ -239,7 +240,7 @@ class SimulationResult:
         """The records from ``settle`` seconds on (statistics skip the start-up transient)."""
         t0 = float(self.time[0]) + settle
         if t0 >= float(self.time[-1]):
-            raise ValueError(
+            raise InputError(
                 f"settle time {settle} s leaves no samples (the run covers "
                 f"{self.time[0]:.3f}..{self.time[-1]:.3f} s)"
             )
@@ -258,7 +259,7 @@ class SimulationResult:
         t = self.time
         t0 = float(t[0]) + settle
         if t0 >= float(t[-1]):  # as after(): nothing left
-            raise ValueError(
+            raise InputError(
                 f"settle time {settle} s leaves no samples (the run covers "
                 f"{t[0]:.3f}..{t[-1]:.3f} s)"
             )

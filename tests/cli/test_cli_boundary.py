@@ -124,7 +124,7 @@ def test_settle_rule_is_shared_by_simulate_and_report(run_file, tmp_path):
                                               "--duration", "0.2", "--settle", "-1"]))
     rep = _one_error_line(runner.invoke(app, ["report", str(run_file), "--settle", "-1",
                                               "--out", str(tmp_path / "rep")]))
-    assert sim.split("(")[0] == rep.split("(")[0] == "error: settle: -1 s: must be >= 0 s and "\
+    assert sim.split("(")[0] == rep.split("(")[0] == "error: --settle: -1 s: must be >= 0 s and "\
         "shorter than the run "
     _one_error_line(runner.invoke(app, ["report", str(run_file), "--settle", "5",
                                         "--out", str(tmp_path / "rep")]))
@@ -251,6 +251,45 @@ def test_a_bug_is_an_internal_error_not_bad_input(monkeypatch):
     monkeypatch.setattr(rubsim.analysis.modal, "modal", bug)
     line = _one_error_line(runner.invoke(app, ["modal", "two_disk", "--speed", "500"]), code=1)
     assert "internal error" in line and "KeyError" in line and "RUBSIM_DEBUG=1" in line
+
+
+@pytest.mark.parametrize("error", [ValueError("bad shape"), IndexError("index 9"),
+                                   KeyError("x")])
+@pytest.mark.parametrize("where", ["rig", "run options", "simulation", "results file",
+                                   "study options"])
+def test_a_stray_value_error_from_a_bug_is_internal(monkeypatch, tmp_path, error, where):
+    """Issue 10 item 5: the command line maps only rubsim's own error types to exit 2. A
+    ValueError, IndexError or KeyError from a bug in the rig builder, RunOptions, the run, the
+    results reader or the study options (each once wrapped in a blanket ``except ValueError``)
+    is an internal error: exit 1, one line with the hint."""
+    import rubsim.config.loader
+    import rubsim.simulation.options
+    import rubsim.simulation.results_file
+    import rubsim.simulation.run
+    import rubsim.study.paper
+
+    def bug(*args, **kwargs):
+        raise error
+
+    args = ["simulate", "two_disk", "--speed", "700", "--duration", "0.01"]
+    if where == "rig":
+        monkeypatch.setattr(rubsim.config.loader, "build_rig", bug)
+    elif where == "run options":
+        monkeypatch.setattr(rubsim.simulation.options.RunOptions, "__post_init__", bug)
+    elif where == "simulation":
+        monkeypatch.setattr(rubsim.simulation.run, "simulate", bug)
+    elif where == "results file":
+        monkeypatch.setattr(rubsim.simulation.results_file, "check_results_dataset", bug)
+        run_file = tmp_path / "r.nc"
+        assert runner.invoke(app, [*args, "--out", str(run_file)]).exit_code == 0
+        args = ["report", str(run_file), "--out", str(tmp_path / "rep")]
+    else:
+        monkeypatch.setattr(rubsim.study.paper.StudyOptions, "__post_init__", bug)
+        args = ["paper", "--rig", "two_disk", "--duration", "1", "--settle", "0.5",
+                "--out", str(tmp_path / "p")]
+    line = _one_error_line(runner.invoke(app, args), code=1)
+    assert line.startswith("error: internal error (") and type(error).__name__ in line
+    assert "RUBSIM_DEBUG=1" in line
 
 
 @pytest.mark.parametrize(

@@ -73,7 +73,7 @@ def test_bode_json_peak_near_critical():
         (["simulate", "two_disk", "--duration", "0.1"], "--speed"),
         (["simulate", "two_disk", "--speed", "700", "--duration", "-1"], "duration"),
         (["simulate", "two_disk", "--speed", "700", "--contact", "magic", "--duration", "0.1",
-          "--settle", "0"], "contact_scheme"),
+          "--settle", "0"], "--contact: must be"),
     ],
 )
 def test_user_mistakes_give_one_line_errors(args, message):

@@ -24,7 +24,7 @@ def _error_line(args: list[str]) -> str:
         (["--duration", "1e6"], "1e+10 steps"),  # each value plausible, their ratio not
         (["--duration", "1e5", "--dt", "1e-6"], "1e+11 steps"),
         (["--record", "rotor,velocity"], "unknown probe group 'velocity'"),
-        (["--record-every", "0"], "record_every"),
+        (["--record-every", "0"], "--record-every: must be >= 1"),
     ],
 )
 def test_run_size_and_record_mistakes_are_one_line(extra, message):
