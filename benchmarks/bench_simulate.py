@@ -38,6 +38,7 @@ t_start = time.perf_counter()
 marks = {}
 def timed(owner, name, label):
     real = getattr(owner, name)
+    marks[label] = 0.0  # printed in this order
     def wrapper(*args, **kwargs):
         t = time.perf_counter()
         try:
@@ -56,6 +57,7 @@ marks["imports: simulation (scipy.sparse, numba, kernels)"] = time.perf_counter(
 timed(loader, "load_rig", "load the rig file")
 timed(run, "_seal_at_start", "seal static state (static deflection, oil films)")
 timed(run, "_integrator", "integrator: assembly, advice, kernels loaded, factorised")
+timed(run, "cached_warnings", "  of which time-step advice (on-disk cache; a hit: ~ms)")
 timed(run, "_initial", "initial state (static deflection, steady orbit)")
 timed(newmark.NewmarkIntegrator, "run", "step loop (numba kernel, records)")
 timed(results.SimulationResult, "save", "write the results file")
@@ -112,7 +114,7 @@ def main() -> None:
     print(f"  {start:6.3f} s  interpreter start (python -c pass)")
     for label, seconds in marks.items():
         print(f"  {seconds:6.3f} s  {label}")
-    rest = total - sum(marks.values())
+    rest = total - sum(v for k, v in marks.items() if not k.startswith("  of which"))
     print(f"  {rest:6.3f} s  the rest (option parsing, checks, estimates, records joined)")
     print(f"  {start + total:6.3f} s  sum; exit and the rest of the process: "
           f"{wall - start - total:.3f} s")

@@ -1,18 +1,20 @@
 """Where a run's records go, chunk by chunk: memory (short runs) or a NetCDF4 file (streamed).
 
-Files are NetCDF4/HDF5 written through h5netcdf: every recorded variable is chunked along an
-unlimited time dimension and compressed (shuffle + zlib level 4).
+Files are NetCDF4/HDF5 written with h5netcdf, without xarray (:mod:`rubsim.simulation.netcdf`):
+every recorded variable is chunked along an unlimited time dimension and compressed (shuffle +
+zlib level 4).
 
 A streamed run never holds more than one chunk of steps in memory and never half-writes the
 target. Each chunk of steps becomes one complete segment file, ``NAME.partial/000042.nc``
 (written under a temporary name and renamed), holding that chunk's records and the state it
-ends in (``complete = 0``). The first segment of each length is written through xarray; the
-next ones of that length are copies of it with the records, final state and attributes
-replaced through h5py (same layout, no per-variable metadata work). When the run ends the
-segments are joined with h5py into a temporary file beside the target that is flushed to disk
-and renamed over it; the segments are then removed. A run killed midway, even by SIGKILL, leaves ``NAME.partial/`` with every
-finished segment readable: :meth:`SimulationResult.load` reads the folder as one run, and
-``--continue-from`` it carries on from its last segment.
+ends in (``complete = 0``). The first segment of each length is written whole; the next ones
+of that length are copies of it with the records, final state and attributes replaced through
+h5py (same layout, no per-variable metadata work). When the run ends the segments are joined
+with h5py into a temporary file beside the target, its disk space reserved first, that is
+flushed to disk and renamed over it; the segments are then removed. A run killed midway, even
+by SIGKILL, leaves ``NAME.partial/`` with every finished segment readable:
+:meth:`SimulationResult.load` reads the folder as one run, and ``--continue-from`` it carries
+on from its last segment; so does a run whose join failed (:class:`RecordsKept`).
 """
 
 from __future__ import annotations

@@ -129,7 +129,7 @@ def test_cli_static_state_option():
     bad = runner.invoke(app, ["simulate", "two_disk", "--speed", "900", "--duration", "0.01",
                               "--static-state", "sagging"])
     assert bad.exit_code == 2
-    assert "error: static_state: must be 'film_equilibrium' or 'linearised'" in bad.output
+    assert "error: --static-state: must be 'film_equilibrium' or 'linearised'" in bad.output
     ok = runner.invoke(app, ["simulate", "two_disk", "--speed", "900", "--duration", "0.01",
                              "--static-state", "linearised", "--no-rub", "--summary-json"])
     assert ok.exit_code == 0, ok.output
