@@ -75,6 +75,16 @@ class RunRecords:
         """The coordinate values along ``dim`` as Python objects (station names, ...)."""
         return self.variables[dim].data.tolist()
 
+    def channel(self, name: str, **where):
+        """One channel of a variable along time, picked by coordinate labels
+        (``station="seal", axis="x"``); slice it along time to read it."""
+        var = self.variables[name]
+        lead = tuple(self.labels(d).index(where[d]) if d in where else slice(None)
+                     for d in var.dims[:-1])
+        if isinstance(var.data, np.ndarray):
+            return var.data[(*lead, slice(None))]
+        return _Channel(var.data, lead)
+
     def to_dataset(self):
         """The records as an ``xarray.Dataset`` (the same one reading the file gives)."""
         import xarray as xr
@@ -101,6 +111,58 @@ class RunRecords:
                 raise TypeError(f"{name}: dtype {data.dtype} is not written by this writer")
             variables[name] = Variable(tuple(var.dims), data, dict(var.attrs))
         return cls(variables, list(ds.coords), dict(ds.attrs))
+
+
+class _Channel:
+    """A part of a file variable read only when sliced along its last axis (time)."""
+
+    def __init__(self, variable, lead: tuple):
+        self.variable, self.lead = variable, lead
+        self.shape = (variable.shape[-1],)
+
+    def __getitem__(self, along: slice) -> np.ndarray:
+        return np.asarray(self.variable[(*self.lead, along)])
+
+
+class FileRecords(RunRecords):
+    """A results file rubsim has just written (a streamed run), read lazily with h5netcdf:
+    each variable is read when used, a slice at a time (:meth:`channel`), so a long run is
+    summarised in constant memory and without xarray. :meth:`to_dataset` opens the file
+    through the checked reader (:func:`rubsim.simulation.results_file.open_results`).
+
+    Parameters
+    ----------
+    path : path
+        A NetCDF4 results file written by rubsim.
+    """
+
+    def __init__(self, path):
+        import h5netcdf
+
+        self.path = path
+        self._file = h5netcdf.File(path, "r")
+        self.variables = {name: Variable(tuple(v.dimensions), v, dict(v.attrs))
+                          for name, v in self._file.variables.items()}
+        named = {c for v in self.variables.values()
+                 for c in str(v.attrs.get("coordinates", "")).split()}
+        self.coords = tuple(n for n, v in self.variables.items()
+                            if v.dims == (n,) or n in named)
+        self.attrs = {k: v for k, v in self._file.attrs.items() if not k.startswith("_")}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return np.asarray(self.variables[name].data[...])
+
+    def labels(self, dim: str) -> list:
+        """See :meth:`RunRecords.labels`."""
+        return [v.decode() if isinstance(v, bytes) else v for v in self[dim].tolist()]
+
+    def to_dataset(self):
+        """The file as an ``xarray.Dataset``, opened (checked) by the results reader."""
+        from rubsim.simulation.results import LOAD_WHOLE_BYTES
+        from rubsim.simulation.results_file import open_results
+
+        self._file.close()
+        return open_results(self.path, lazy_above=LOAD_WHOLE_BYTES)
 
 
 def _file_dtype(data: np.ndarray, stored: str | None):
@@ -153,11 +215,10 @@ def netcdf4_bytes(records: RunRecords, time_chunk: int = TIME_CHUNK,
                 dtype = _file_dtype(var.data, dtypes.get(name))
                 options = {}
                 if TIME in var.dims and var.data.size:
-                    options = dict(
-                        chunks=tuple(min(time_chunk, s) if d == TIME else 1
-                                     for d, s in zip(var.dims, var.data.shape)),
-                        compression="gzip", compression_opts=COMPRESSION_LEVEL, shuffle=True,
-                    )
+                    chunks = tuple(min(time_chunk, s) if d == TIME else 1
+                                   for d, s in zip(var.dims, var.data.shape))
+                    options = {"chunks": chunks, "compression": "gzip",
+                               "compression_opts": COMPRESSION_LEVEL, "shuffle": True}
                 if dtype.kind == "f":
                     options["fillvalue"] = np.array(np.nan, dtype)
                 out = f.create_variable(name, var.dims, dtype=dtype, **options)

@@ -34,7 +34,7 @@ import numpy as np
 
 from rubsim.atomic import atomic_path
 from rubsim.errors import InputError, ResultsFileError
-from rubsim.simulation.netcdf import RunRecords
+from rubsim.simulation.netcdf import FileRecords, RunRecords
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -129,6 +129,7 @@ class SimulationResult:
     def __init__(self, dataset: xr.Dataset | RunRecords):
         self._records = dataset if isinstance(dataset, RunRecords) else None
         self._dataset = None if isinstance(dataset, RunRecords) else dataset
+        self._time = None
 
     @property
     def dataset(self) -> xr.Dataset:
@@ -151,10 +152,7 @@ class SimulationResult:
         pick it), as a numpy array or a lazily read ``xarray.DataArray``."""
         if self._records is None:
             return self.dataset[name].sel(**where)
-        var = self._records.variables[name]
-        index = tuple(self._records.labels(d).index(where[d]) if d in where else slice(None)
-                      for d in var.dims)
-        return var.data[index]
+        return self._records.channel(name, **where)
 
     def _has(self, name: str) -> bool:
         return name in (self._records if self._records is not None else self.dataset)
@@ -162,6 +160,12 @@ class SimulationResult:
     # -- persistence -------------------------------------------------------------------
     def save(self, path: str | Path) -> Path:
         """Save to NetCDF (written completely or not at all)."""
+        if isinstance(self._records, FileRecords):  # a streamed run's file: copied as it is
+            import shutil
+
+            with atomic_path(path) as tmp:
+                shutil.copyfile(self._records.path, tmp)
+            return Path(path)
         return save_dataset(self._records if self._records is not None else self.dataset,
                             path)
 
@@ -191,7 +195,9 @@ class SimulationResult:
     def time(self) -> np.ndarray:
         """Sample times, s."""
         if self._records is not None:
-            return self._records["time"]
+            if self._time is None:
+                self._time = self._records["time"]
+            return self._time
         return self.dataset["time"].values
 
     @property

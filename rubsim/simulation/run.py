@@ -301,9 +301,7 @@ def simulate(
             progress(1.0 - n_left / options.n_steps)
     final = final_state_variables(state)
     attrs = {**run_attrs(rig, options, counters, state, plan, fingerprint, True), **seal_attrs}
-    if out is None:
-        return SimulationResult(sink.finish(final, attrs))
-    return SimulationResult.load(sink.finish(final, attrs))
+    return SimulationResult(sink.finish(final, attrs))  # records in memory, or the file
 
 
 def _seal_attrs(rig: Rig, seal) -> dict:

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rubsim.simulation.netcdf import TIME_CHUNK, RunRecords, netcdf4_bytes
+from rubsim.simulation.netcdf import TIME_CHUNK, FileRecords, RunRecords, netcdf4_bytes
 from rubsim.simulation.records import FILE_DTYPES, RecordPlan
 
 #: Segment files in a partial folder.
@@ -159,8 +159,13 @@ class FileSink:
             self._templates[records["time"].size] = path
         self.segments.append(path)
 
-    def finish(self, final: dict, attrs: dict) -> Path:
+    def finish(self, final: dict, attrs: dict) -> FileRecords:
         """Join the segments into the target (written whole or not at all); remove them.
+
+        Returns
+        -------
+        FileRecords
+            The target, read lazily.
 
         Raises
         ------
@@ -181,7 +186,7 @@ class FileSink:
         finally:
             sys.unraisablehook = ignored
         shutil.rmtree(self.folder, ignore_errors=True)
-        return self.target
+        return FileRecords(self.target)
 
     def _join(self, final: dict, attrs: dict) -> None:
         import h5netcdf

@@ -132,6 +132,10 @@ def test_text_and_odd_attributes_round_trip(tmp_path):
 
 _NO_XARRAY = """
 import sys
+import rubsim.simulation.budget as budget
+import rubsim.simulation.run as run_module
+if sys.argv[2] == "streamed":  # five segments joined, summarised from the file
+    budget.STREAM_MIN_STEPS = run_module._CHUNK_STEPS = 100
 from rubsim.cli import app
 code = app(["simulate", "two_disk", "--speed", "900", "--duration", "0.05", "--out",
             sys.argv[1], "--summary-json"], standalone_mode=False)
@@ -140,12 +144,34 @@ print("imported:", ",".join(heavy) or "none")
 """
 
 
-def test_cli_simulate_saves_and_summarises_without_xarray(tmp_path):
-    """The fixed cost of `rubsim simulate`: xarray (with pandas and dask) is never imported."""
+@pytest.mark.parametrize("how", ["whole", "streamed"])
+def test_cli_simulate_saves_and_summarises_without_xarray(tmp_path, how):
+    """The fixed cost of `rubsim simulate`: xarray (with pandas and dask) is never imported,
+    whether the run is saved whole or streamed and joined."""
     target = tmp_path / "r.nc"
-    done = subprocess.run([sys.executable, "-c", _NO_XARRAY, str(target)], capture_output=True,
-                          text=True, timeout=300, check=False,
+    done = subprocess.run([sys.executable, "-c", _NO_XARRAY, str(target), how],
+                          capture_output=True, text=True, timeout=300, check=False,
                           env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert done.returncode == 0, done.stderr[-2000:]
     assert "imported: none" in done.stdout
     assert SimulationResult.load(target).time.size == 501
+
+
+def test_streamed_run_is_read_lazily_and_summarised_as_its_dataset(rig, tmp_path, monkeypatch):
+    """A streamed run's result reads its file with h5netcdf, a slice at a time: the summary
+    equals the one from the checked xarray reader, and save() copies the file."""
+    import rubsim.simulation.run as run_module
+    from rubsim.simulation.netcdf import FileRecords
+
+    monkeypatch.setattr(run_module, "_CHUNK_STEPS", 300)
+    target = tmp_path / "run.nc"
+    streamed = simulate(rig, RunOptions(duration=0.1, speed_rpm=900, dt=1e-4, settle=0.0),
+                        out=target)
+    assert isinstance(streamed._records, FileRecords)
+    lazy = streamed.summary(0.03)
+    assert streamed.all_stations == SimulationResult.load(target).all_stations
+    assert lazy == SimulationResult.load(target).summary(0.03)
+    copy = tmp_path / "copy.nc"
+    streamed.save(copy)
+    assert copy.read_bytes() == target.read_bytes()
+    assert streamed.dataset.sizes["time"] == 1001  # the checked reader, on first use
