@@ -34,26 +34,29 @@ COMMAND = ["simulate", "modarot", "--speed", "700"]
 #: The in-process child: times each phase of the same command.
 PHASES = r"""
 import sys, time, json
-t_start = time.perf_counter()
+t_start, c_start = time.perf_counter(), time.process_time()
 marks = {}
 def timed(owner, name, label):
     real = getattr(owner, name)
-    marks[label] = 0.0  # printed in this order
+    marks[label] = [0.0, 0.0]  # wall, CPU; printed in this order
     def wrapper(*args, **kwargs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         try:
             return real(*args, **kwargs)
         finally:
-            marks[label] = marks.get(label, 0.0) + time.perf_counter() - t
+            marks[label][0] += time.perf_counter() - t
+            marks[label][1] += time.process_time() - c
     setattr(owner, name, wrapper)
 import rubsim.cli as cli
-marks["imports: command line (typer, numpy, pydantic, rig schema)"] = time.perf_counter() - t_start
-t = time.perf_counter()
+marks["imports: command line (typer, numpy, pydantic, rig schema)"] = [
+    time.perf_counter() - t_start, time.process_time() - c_start]
+t, c = time.perf_counter(), time.process_time()
 import rubsim.simulation.run as run
 import rubsim.simulation.results as results
 import rubsim.config.loader as loader
 import rubsim.integrate.newmark as newmark
-marks["imports: simulation (scipy.sparse, numba, kernels)"] = time.perf_counter() - t
+marks["imports: simulation (scipy.sparse, numba, kernels)"] = [
+    time.perf_counter() - t, time.process_time() - c]
 timed(loader, "load_rig", "load the rig file")
 timed(run, "_seal_at_start", "seal static state (static deflection, oil films)")
 timed(run, "_integrator", "integrator: assembly, advice, kernels loaded, factorised")
@@ -63,9 +66,8 @@ timed(newmark.NewmarkIntegrator, "run", "step loop (numba kernel, records)")
 timed(results.SimulationResult, "save", "write the results file")
 timed(results.SimulationResult, "summary", "summary statistics")
 timed(cli, "_print_summary", "print the summary")
-t = time.perf_counter()
 code = cli.app(sys.argv[1:], standalone_mode=False)
-marks["total in process"] = time.perf_counter() - t_start
+marks["total in process"] = [time.perf_counter() - t_start, time.process_time() - c_start]
 print(json.dumps(marks))
 """
 
@@ -109,15 +111,17 @@ def main() -> None:
     import json
 
     marks = json.loads(text.strip().splitlines()[-1])
-    total = marks.pop("total in process")
-    print(f"where the time goes (one more run, {wall:.2f} s wall):")
-    print(f"  {start:6.3f} s  interpreter start (python -c pass)")
-    for label, seconds in marks.items():
-        print(f"  {seconds:6.3f} s  {label}")
-    rest = total - sum(v for k, v in marks.items() if not k.startswith("  of which"))
-    print(f"  {rest:6.3f} s  the rest (option parsing, checks, estimates, records joined)")
-    print(f"  {start + total:6.3f} s  sum; exit and the rest of the process: "
-          f"{wall - start - total:.3f} s")
+    total, total_cpu = marks.pop("total in process")
+    print(f"where the time goes (one more run, {wall:.2f} s wall), wall / CPU s:")
+    print(f"  {start:6.3f}          interpreter start (python -c pass)")
+    for label, (seconds, cpu) in marks.items():
+        print(f"  {seconds:6.3f} {cpu:6.3f}   {label}")
+    outer = [v for k, v in marks.items() if not k.startswith("  of which")]
+    rest, rest_cpu = total - sum(v[0] for v in outer), total_cpu - sum(v[1] for v in outer)
+    print(f"  {rest:6.3f} {rest_cpu:6.3f}   the rest (option parsing, checks, estimates, "
+          "records joined)")
+    print(f"  {start + total:6.3f} {total_cpu:6.3f}   sum; exit and the rest of the process: "
+          f"{wall - start - total:.3f} s wall")
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
 
 
