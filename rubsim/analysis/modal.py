@@ -39,8 +39,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from rubsim.analysis.condensation import condense_massless, expand_states, massless_dofs
 from rubsim.assembly import SystemMatrices, assemble
-from rubsim.dofs import HOUSING_DOF, PEDESTAL_DOF, DofMap
+from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
 
 if TYPE_CHECKING:
@@ -95,6 +96,17 @@ def _dense_eig(system: SystemMatrices) -> tuple[np.ndarray, np.ndarray]:
     return lam, z
 
 
+def _eigs_condensed(
+    system: SystemMatrices, s: np.ndarray, k: int, sigma: float, v0, tol: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenpairs with the massless DOF ``s`` condensed out (:mod:`.condensation`)."""
+    n = system.M.shape[0]
+    reduced, m, T = condense_massless(system, s)
+    v0m = None if v0 is None else np.concatenate([v0[m], v0[n + m]])
+    lam, Zm = _eigs(reduced, min(k, 2 * m.size - 2), sigma, v0m, tol)
+    return lam, expand_states(Zm, m, s, T)
+
+
 def _eigs(
     system: SystemMatrices, k: int, sigma: float, v0: np.ndarray | None, tol: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -103,8 +115,11 @@ def _eigs(
     ARPACK needs ``k < 2 n - 1``; a model too small for that is solved densely. Without a
     starting vector a fixed pseudo-random one is used, so results are reproducible. If
     ARPACK stops before convergence with all ``k`` pairs converged they are used; otherwise
-    it is restarted once from another vector.
+    it is restarted once from another vector. Massless DOF are condensed out first.
     """
+    massless = massless_dofs(system.M)
+    if massless.size:
+        return _eigs_condensed(system, massless, k, sigma, v0, tol)
     size = 2 * system.M.shape[0]
     if k >= size - 1:
         return _dense_eig(system)
@@ -200,7 +215,7 @@ def dof_groups(dofs: DofMap) -> dict[str, np.ndarray]:
         ``lateral`` (rotor x, y, rx, ry), ``torsional`` (rotor rz), ``foundation``
         (pedestal x, y) and ``housing`` (the six housing DOF).
     """
-    lateral = [i for d in ("x", "y", "rx", "ry") for i in dofs.rotor_dofs(d)]
+    lateral = [i for d in LATERAL_DOF for i in dofs.rotor_dofs(d)]
     pedestal = [dofs.pedestal(k, d) for k in range(dofs.n_pedestals) for d in PEDESTAL_DOF]
     housing = [dofs.housing(d) for d in HOUSING_DOF] if dofs.has_housing else []
     idx = (sorted(lateral), dofs.rotor_dofs("rz"), pedestal, housing)
@@ -262,6 +277,8 @@ def orbit_direction(dofs: DofMap, phi: np.ndarray, circular_ratio: float = 0.9) 
         ``"horizontal"`` (major axis within 45 deg of x), ``"vertical"`` or None.
     """
     x, y = phi[dofs.rotor_dofs("x")], phi[dofs.rotor_dofs("y")]
+    if x.size == 0:  # every node's x and y pinned: no orbit
+        return None
     k = int(np.argmax(np.abs(x) ** 2 + np.abs(y) ** 2))
     p, q = (x[k] + 1j * y[k]) / 2, np.conj(x[k] - 1j * y[k]) / 2
     major, minor = abs(p) + abs(q), abs(abs(p) - abs(q))
