@@ -55,8 +55,8 @@ def short_bearing_eccentricity(sommerfeld: float) -> float:
     (0, 1) of ``(1 - eps^2)^4 = Ss^2 eps^2 (16 eps^2 + pi^2 (1 - eps^2))``, i.e. of Friswell's
     quartic in ``eps^2``: ``eps^8 - 4 eps^6 + (6 - Ss^2 (16 - pi^2)) eps^4
     - (4 + pi^2 Ss^2) eps^2 + 1 = 0``. The left side decreases and the right side increases
-    on (0, 1), so the root is unique; it is found with Brent's method, in ``eps^2`` for a
-    light load (``Ss >= 1``) and in ``1 - eps^2`` for a heavy one, to keep relative accuracy
+    on (0, 1), so the root is unique; it is found by bracketed Newton steps, in ``eps^2`` for
+    a light load (``Ss >= 1``) and in ``1 - eps^2`` for a heavy one, to keep relative accuracy
     at both ends.
 
     Parameters
@@ -73,23 +73,50 @@ def short_bearing_eccentricity(sommerfeld: float) -> float:
     if not (S > 0.0 and math.isfinite(S)):
         raise ValueError(f"the modified Sommerfeld number must be positive and finite, got {S}")
     pi2 = math.pi**2
-    if S >= 1.0:
+    if S >= 1.0:  # s = eps^2, small: f decreases from f(0) = 1 to f(1) = -16 S^2
 
-        def f(s: float) -> float:  # s = eps^2
+        def f(s: float) -> float:
             return (1.0 - s) ** 4 - S**2 * s * (16.0 * s + pi2 * (1.0 - s))
 
-        from scipy.optimize import brentq
+        def df(s: float) -> float:
+            return -4.0 * (1.0 - s) ** 3 - S**2 * (32.0 * s + pi2 * (1.0 - 2.0 * s))
 
-        s = brentq(f, 0.0, 1.0, xtol=1e-300, rtol=1e-15, maxiter=500)
-        return math.sqrt(s)
+        return math.sqrt(_decreasing_root(f, df, 1.0 / (1.0 + pi2 * S**2)))
 
-    def g(u: float) -> float:  # u = 1 - eps^2
-        return u**4 - S**2 * (1.0 - u) * (16.0 * (1.0 - u) + pi2 * u)
+    def g(u: float) -> float:  # u = 1 - eps^2, small: g decreases from S^2 16 to -1
+        return S**2 * (1.0 - u) * (16.0 * (1.0 - u) + pi2 * u) - u**4
 
-    from scipy.optimize import brentq
+    def dg(u: float) -> float:
+        return -S**2 * (32.0 * (1.0 - u) + pi2 * (2.0 * u - 1.0)) - 4.0 * u**3
 
-    u = brentq(g, 0.0, 1.0, xtol=1e-300, rtol=1e-15, maxiter=500)
-    return math.sqrt(1.0 - u)
+    return math.sqrt(1.0 - _decreasing_root(g, dg, min(0.5, math.sqrt(S))))
+
+
+def _decreasing_root(f, df, x: float) -> float:
+    """The root in (0, 1) of a decreasing ``f`` with ``f(0) > 0 > f(1)``, from ``x``.
+
+    Newton steps kept inside the shrinking bracket (a bisection when a step would leave it),
+    to machine precision relative to the root. Used instead of ``scipy.optimize.brentq``,
+    whose package takes ~0.15 s to import on every run of a rig with oil films; agrees with
+    it to 1e-14 (tests/elements/test_bearings.py).
+    """
+    lo, hi = 0.0, 1.0
+    for _ in range(500):
+        fx = f(x)
+        if fx > 0:
+            lo = x
+        elif fx < 0:
+            hi = x
+        else:
+            return x
+        slope = df(x)
+        new = x - fx / slope if slope < 0 else 0.5 * (lo + hi)
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - x) <= 1e-16 * new or hi - lo <= 1e-16 * hi:
+            return new
+        x = new
+    return x
 
 
 def short_bearing_dimensionless_coefficients(

@@ -242,6 +242,28 @@ def test_eccentricity_limits():
         assert (1 - e) * (1 + e) == pytest.approx(2 * math.sqrt(Ss), rel=0.01)
 
 
+def test_eccentricity_root_is_the_quartic_root_to_machine_precision():
+    """The eccentricity solves Friswell's quartic (in eps^2 for light loads, 1 - eps^2 for
+    heavy ones) as scipy's Brent method does, from Ss = 1e-9 to 1e9, relative to eps and to
+    1 - eps alike (the bracketed Newton solver replaced brentq to save the import of
+    scipy.optimize)."""
+    from scipy.optimize import brentq
+
+    pi2 = math.pi**2
+    for Ss in np.geomspace(1e-9, 1e9, 721):
+        if Ss >= 1:
+            s = brentq(lambda s: (1 - s) ** 4 - Ss**2 * s * (16 * s + pi2 * (1 - s)), 0, 1,
+                       xtol=1e-300, rtol=1e-15)
+            ref = math.sqrt(s)
+        else:
+            u = brentq(lambda u: u**4 - Ss**2 * (1 - u) * (16 * (1 - u) + pi2 * u), 0, 1,
+                       xtol=1e-300, rtol=1e-15)
+            ref = math.sqrt(1 - u)
+        eps = short_bearing_eccentricity(Ss)
+        assert eps == pytest.approx(ref, rel=2e-14)
+        assert 1 - eps == pytest.approx(1 - ref, rel=2e-14, abs=1e-300)
+
+
 def test_double_viscosity_half_speed_same_coefficients(example):
     """Dimensionless coefficients depend on Ss only (Friswell et al. 2010, §5.5): doubling eta
     and halving Omega keeps Ss, eps, K c / W and C c Omega / W; so K is equal, C doubles."""
