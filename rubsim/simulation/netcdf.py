@@ -9,8 +9,7 @@ with it, ~0.5 s); Python users get the ``xarray.Dataset`` from :meth:`RunRecords
 ``xarray.Dataset.to_netcdf(engine="h5netcdf")`` gives them: an unlimited ``time`` dimension,
 every variable along time chunked one channel per chunk and compressed (shuffle + zlib),
 float ``_FillValue`` NaN, non-dimension coordinates named in the ``coordinates`` attribute of
-the variables they label, strings variable-length. The chunks are filtered (shuffle,
-zlib) on two threads and handed to HDF5 as they are; the file is built in memory (HDF5's core
+the variables they label, strings variable-length. The file is built in memory (HDF5's core
 driver) and returned as bytes, to be written with plain file I/O: a write refused by the system
 (a full disk) is then an ``OSError``, whereas HDF5 failing inside its own writes can crash the
 process (segmentation fault, h5py 3.16).
@@ -18,11 +17,7 @@ process (segmentation fault, h5py 3.16).
 
 from __future__ import annotations
 
-import itertools
-import os
-import zlib
 from collections.abc import Mapping
-from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
 import numpy as np
@@ -211,9 +206,6 @@ def netcdf4_bytes(records: RunRecords, time_chunk: int = TIME_CHUNK,
     # dimension scales and metadata (track_order as h5netcdf sets it for netCDF-C)
     h5 = h5py.File(f"rubsim-records-{id(records)}.nc", "w", driver="core", backing_store=False,
                    track_order=True)
-    # zlib releases the GIL: the chunks are compressed on two threads (two cores)
-    pool = ThreadPoolExecutor(max_workers=min(2, os.cpu_count() or 1))
-    pending = []
     try:
         with h5netcdf.File(h5, "w") as f:
             f.dimensions = {d: (None if d == TIME else n) for d, n in sizes.items()}
@@ -230,10 +222,9 @@ def netcdf4_bytes(records: RunRecords, time_chunk: int = TIME_CHUNK,
                 if dtype.kind == "f":
                     options["fillvalue"] = np.array(np.nan, dtype)
                 out = f.create_variable(name, var.dims, dtype=dtype, **options)
-                if "chunks" in options and var.dims[-1] == TIME:  # compressed by the pool
-                    pending.append((name, _compress_chunks(pool, var.data, dtype, chunks)))
-                elif var.data.size:
-                    out[...] = var.data.astype(object) if dtype.kind == "O" else var.data
+                data = var.data.astype(object) if dtype.kind == "O" else var.data
+                if data.size:
+                    out[...] = data
                 attrs = dict(var.attrs)
                 labelled = [c for c in non_dim if name not in records.coords
                             and set(records.variables[c].dims) <= set(var.dims)]
@@ -243,34 +234,7 @@ def netcdf4_bytes(records: RunRecords, time_chunk: int = TIME_CHUNK,
                     out.attrs[key] = _attr(value)
             for key, value in records.attrs.items():
                 f.attrs[key] = _attr(value)
-            for name, jobs in pending:  # HDF5 takes the filtered chunks as they are
-                chunk_id = h5[name].id
-                for offset, job in jobs:
-                    chunk_id.write_direct_chunk(offset, job.result())
         h5.flush()
         return h5.id.get_file_image()
     finally:
-        pool.shutdown(cancel_futures=True)
         h5.close()
-
-
-def _filtered_chunk(block: np.ndarray, dtype: np.dtype, length: int) -> bytes:
-    """One HDF5 chunk through the file's filters: padded to its length (HDF5 stores edge
-    chunks whole), byte-shuffled (HDF5's shuffle filter), deflated (its zlib filter)."""
-    data = np.full(length, np.nan if dtype.kind == "f" else 0, dtype)
-    data[: block.size] = block
-    if dtype.itemsize > 1:
-        data = np.ascontiguousarray(data.view(np.uint8).reshape(length, dtype.itemsize).T)
-    return zlib.compress(data, COMPRESSION_LEVEL)
-
-
-def _compress_chunks(pool, data: np.ndarray, dtype: np.dtype, chunks: tuple) -> list:
-    """Every chunk of a variable (time last, one channel per chunk), compressed by ``pool``:
-    (chunk offset, future of its bytes)."""
-    length, jobs = chunks[-1], []
-    for lead in itertools.product(*(range(n) for n in data.shape[:-1])):
-        channel = data[lead]
-        for start in range(0, channel.size, length):
-            jobs.append(((*lead, start), pool.submit(
-                _filtered_chunk, channel[start:start + length], dtype, length)))
-    return jobs
