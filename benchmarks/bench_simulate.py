@@ -8,8 +8,8 @@ warm-up run that fills the numba and time-step caches, and prints
 - wall time (best and median), CPU time (user + system) and peak RSS (the child's own
   ``ru_maxrss``) of the whole command, and the results file's size;
 - where the time goes, from one more child that runs the same command in process with a
-  timer around each phase: interpreter start, imports (the command line, then the
-  simulation's numba kernels and scipy), loading the rig, the seal's static state, building
+  timer around each phase: interpreter start, imports (the command line, then the rig
+  loader, scipy.sparse and the numba kernels' modules), loading the rig, the seal's static state, building
   the integrator (assembly, cached time-step advice, loading the compiled kernels,
   factorisation), the initial state, the step loop, writing the file, the summary, and
   printing it. Imports a phase makes itself are counted in it.
@@ -48,14 +48,14 @@ def timed(owner, name, label):
             marks[label][1] += time.process_time() - c
     setattr(owner, name, wrapper)
 import rubsim.cli as cli
-marks["imports: command line (typer, numpy, pydantic, rig schema)"] = [
+marks["imports: command line (typer, numpy, limits)"] = [
     time.perf_counter() - t_start, time.process_time() - c_start]
 t, c = time.perf_counter(), time.process_time()
 import rubsim.simulation.run as run
 import rubsim.simulation.results as results
 import rubsim.config.loader as loader
 import rubsim.integrate.newmark as newmark
-marks["imports: simulation (scipy.sparse, numba, kernels)"] = [
+marks["imports: rig loader (pydantic, schema), scipy.sparse, numba, kernels"] = [
     time.perf_counter() - t, time.process_time() - c]
 timed(loader, "load_rig", "load the rig file")
 timed(run, "_seal_at_start", "seal static state (static deflection, oil films)")
