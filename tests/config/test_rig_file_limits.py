@@ -197,8 +197,8 @@ def test_clearance_larger_than_the_shaft_radius_is_refused():
 
 @pytest.mark.parametrize(
     ("given", "says", "hint"),
-    [("-30 mm", "-0.03 m (-30 mm) is an interference (a clearance <= 0 is a preload) deeper "
-      "than the shaft radius (25 mm)", False),
+    [("-30 mm", ("-0.03 m (-30 mm) is an interference (a clearance <= 0 is a preload) deeper "
+                 "than the shaft radius (25 mm)"), False),
      ("30 mm", "0.03 m (30 mm) is larger than the shaft radius (25 mm)", False),
      ("-0.03", "-0.03 m (-30 mm) is an interference", True)],
 )

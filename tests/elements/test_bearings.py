@@ -252,11 +252,11 @@ def test_eccentricity_root_is_the_quartic_root_to_machine_precision():
     pi2 = math.pi**2
     for Ss in np.geomspace(1e-9, 1e9, 721):
         if Ss >= 1:
-            s = brentq(lambda s: (1 - s) ** 4 - Ss**2 * s * (16 * s + pi2 * (1 - s)), 0, 1,
+            s = brentq(lambda s, S=Ss: (1 - s) ** 4 - S**2 * s * (16 * s + pi2 * (1 - s)), 0, 1,
                        xtol=1e-300, rtol=1e-15)
             ref = math.sqrt(s)
         else:
-            u = brentq(lambda u: u**4 - Ss**2 * (1 - u) * (16 * (1 - u) + pi2 * u), 0, 1,
+            u = brentq(lambda u, S=Ss: u**4 - S**2 * (1 - u) * (16 * (1 - u) + pi2 * u), 0, 1,
                        xtol=1e-300, rtol=1e-15)
             ref = math.sqrt(1 - u)
         eps = short_bearing_eccentricity(Ss)
