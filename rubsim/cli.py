@@ -3,8 +3,9 @@
 Every command prints a one-line ``error: ...`` and exits with code 2 on bad input — an option,
 a rig file, a results file, an output path (checked before any computation) or a file the
 system refused; a diverging simulation exits with code 3; a finished run whose results could
-not be written where asked is written elsewhere and exits with code 4; a bug is one
-``error: internal error`` line and code 1 (set ``RUBSIM_DEBUG=1`` for the traceback).
+not be written where asked is written elsewhere (or, streamed, kept in its ``NAME.partial``
+folder) and exits with code 4; a bug — any error that is not one of rubsim's own input errors —
+is one ``error: internal error`` line and code 1 (set ``RUBSIM_DEBUG=1`` for the traceback).
 """
 
 from __future__ import annotations

@@ -3,7 +3,8 @@
 Exit codes: 0 success; 1 an internal error (a bug: rerun with ``RUBSIM_DEBUG=1`` for the
 traceback); 2 bad input — an option, a rig file, a results file, an output path, or a file
 the system refused (one ``error:`` line naming it); 3 a diverging simulation; 4 a finished run
-whose results could not be written where asked (written elsewhere, and the line says where).
+whose results could not be written where asked (written elsewhere, or kept in the streamed
+run's ``NAME.partial`` folder, and the line says where).
 """
 
 from __future__ import annotations
