@@ -27,6 +27,7 @@ import scipy.sparse.linalg as spla
 
 from rubsim.assembly import assemble, constant_force_vector, gravity_vector
 from rubsim.dofs import DofMap
+from rubsim.errors import InputError
 from rubsim.model.rig import STATIC_STATES, Rig
 from rubsim.model.statics import (  # noqa: F401 (the static bearing loads live with the model)
     check_supported,
@@ -68,7 +69,7 @@ class StaticResult:
 def _state(rig: Rig, static_state: str | None) -> str:
     state = rig.static_state if static_state is None else static_state
     if state not in STATIC_STATES:
-        raise ValueError(f"static_state {state!r}: must be one of {', '.join(STATIC_STATES)}")
+        raise InputError(f"static_state {state!r}: must be one of {', '.join(STATIC_STATES)}")
     return state
 
 
@@ -213,7 +214,7 @@ def bearing_line_at(
         (x, y) of the line at the node's axial position, m.
     """
     if len(rig.bearings) < 2:
-        raise ValueError("the bearing line needs at least two bearings")
+        raise InputError("the bearing line needs at least two bearings")
     if static is None:
         static = static_deflection(rig, speed, static_state)
     dofs, q = rig.dofs, static.displacement
@@ -355,9 +356,9 @@ def seal_interference(
     """
     c = rig.contact
     if c is None:
-        raise ValueError(f"rig {rig.name!r} has no [contact]")
+        raise InputError(f"rig {rig.name!r} has no [contact]")
     if c.reference not in ("static", "bearing_line"):
-        raise ValueError(f"contact.reference {c.reference!r}: must be static or bearing_line")
+        raise InputError(f"contact.reference {c.reference!r}: must be static or bearing_line")
     state = _state(rig, static_state)
     static = static_deflection(rig, speed, state)
     dofs, q = rig.dofs, static.displacement
