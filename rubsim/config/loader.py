@@ -257,7 +257,7 @@ def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
         what_is = (f"is an interference (a clearance <= 0 is a preload) deeper than the {what}"
                    if c.clearance < 0 else f"is larger than the {what}")
         hint = ""
-        if c._clearance_bare and abs(c.clearance) * 1e-6 < radius:
+        if c._clearance_bare and abs(c.clearance) * UM < radius:
             hint = f"; bare numbers are SI metres: write \"{lim.fmt(c.clearance)} um\"?"
         raise InputError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
                          + hint)
