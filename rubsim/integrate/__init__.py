@@ -2,32 +2,47 @@
 
 Public API: :func:`simulate_newmark`, :class:`NewmarkIntegrator`, the input specs
 (:class:`ContactSpec`, :class:`MotorSpec`, :class:`Unbalance`, :class:`SpeedProfile`), the
+user force (:class:`UserForce`), the contact laws (:data:`LAWS`, :class:`ContactLaw`), the
 results (:class:`NewmarkResult`, :class:`NewmarkState`), :class:`SimulationDiverged`,
-:func:`time_step_advice`, :func:`newmark_apparent_frequency`, :func:`pi_gains`,
+:class:`NewtonNotConverged`, :class:`NewtonWarning`, :func:`time_step_advice`, :func:`newmark_apparent_frequency`, :func:`pi_gains`,
 :func:`rotor_polar_inertia`, :func:`contact_forces`.
 """
 
+from ._jit_cache import refresh as _refresh_jit_cache
+
+_refresh_jit_cache()  # before any kernel is loaded from numba's cache
+
 from .advice import TimeStepAdvice, newmark_apparent_frequency, time_step_advice
 from .contact import contact_forces
-from .newmark import (
-    NewmarkIntegrator,
-    NewmarkResult,
-    NewmarkState,
-    SimulationDiverged,
-    simulate_newmark,
+from .diagnostics import NewtonNotConverged, NewtonWarning, SimulationDiverged
+from .laws import LAWS, ContactLaw
+from .newmark import NewmarkIntegrator, simulate_newmark
+from .specs import (
+    ContactSpec,
+    MotorSpec,
+    SpeedProfile,
+    Unbalance,
+    UserForce,
+    pi_gains,
+    rotor_polar_inertia,
 )
-from .specs import ContactSpec, MotorSpec, SpeedProfile, Unbalance, pi_gains, rotor_polar_inertia
+from .state import NewmarkResult, NewmarkState
 
 __all__ = [
+    "LAWS",
+    "ContactLaw",
     "ContactSpec",
     "MotorSpec",
     "NewmarkIntegrator",
     "NewmarkResult",
     "NewmarkState",
+    "NewtonNotConverged",
+    "NewtonWarning",
     "SimulationDiverged",
     "SpeedProfile",
     "TimeStepAdvice",
     "Unbalance",
+    "UserForce",
     "contact_forces",
     "newmark_apparent_frequency",
     "pi_gains",

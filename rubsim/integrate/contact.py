@@ -1,6 +1,7 @@
-"""Kinematic maps of the contact law and a Python entry point to evaluate it.
+"""Kinematic maps of the contact, its parameter row, and a Python entry point to evaluate it.
 
-The compiled law lives in :func:`rubsim.integrate._kernels.contact_eval`; this module turns a
+The compiled contact lives in :mod:`rubsim.integrate._contact_kernel` (geometry, friction)
+and :mod:`rubsim.integrate.laws` (the normal force law); this module turns a
 :class:`~rubsim.integrate.specs.ContactSpec` into its three small maps over the ``m``
 non-linear DOF (see the ContactSpec docstring for the physics):
 
@@ -19,26 +20,29 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import _kernels as kern
+from . import bundles as lay
+from ._contact_kernel import contact_eval
+from .laws import law_of
 from .specs import CONTACT_KIND_CODES, ContactSpec
 
 
 def contact_parameters(contact: ContactSpec) -> np.ndarray:
-    """The kernel's parameter row of one contact (layout ``_kernels.P_*``)."""
-    par = np.zeros(kern.N_CONTACT_PARAMS)
-    par[kern.P_CLEARANCE] = contact.clearance
-    par[kern.P_STIFFNESS] = contact.stiffness
-    par[kern.P_DAMPING] = contact.damping
-    par[kern.P_MU] = contact.friction
-    par[kern.P_RADIUS] = contact.rotor_radius
-    par[kern.P_NX] = np.cos(contact.direction)
-    par[kern.P_NY] = np.sin(contact.direction)
-    par[kern.P_ARC_START] = contact.arc[0] % (2.0 * np.pi)
+    """The kernel's parameter row of one contact (layout ``bundles.P_*``): geometry and
+    friction, then the force law's code and its own row."""
+    par = np.zeros(lay.N_CONTACT_PARAMS)
+    par[lay.P_CLEARANCE] = contact.clearance
+    par[lay.P_MU] = contact.friction
+    par[lay.P_RADIUS] = contact.rotor_radius
+    par[lay.P_NX] = np.cos(contact.direction)
+    par[lay.P_NY] = np.sin(contact.direction)
+    par[lay.P_ARC_START] = contact.arc[0] % (2.0 * np.pi)
     span = contact.arc[1] - contact.arc[0]
-    par[kern.P_ARC_SPAN] = span if span >= 2.0 * np.pi else span % (2.0 * np.pi)
-    par[kern.P_VREG] = contact.regularisation_velocity
-    par[kern.P_CX] = contact.centre[0]
-    par[kern.P_CY] = contact.centre[1]
+    par[lay.P_ARC_SPAN] = span if span >= 2.0 * np.pi else span % (2.0 * np.pi)
+    par[lay.P_VREG] = contact.regularisation_velocity
+    par[lay.P_CX] = contact.centre[0]
+    par[lay.P_CY] = contact.centre[1]
+    par[lay.P_LAW_CODE] = law_of(contact.law).code
+    par[lay.P_LAW :] = contact.law_row()
     return par
 
 
@@ -118,10 +122,10 @@ def contact_forces(
     g = np.zeros(m)
     ju = np.zeros((m, m))
     jv = np.zeros((m, m))
-    info = np.zeros((len(contacts), kern.N_CONTACT_OUT))
+    info = np.zeros((len(contacts), lay.N_CONTACT_OUT))
     for i, c in enumerate(contacts):
         amap, bmap, gmap = contact_maps(c, local, m)
-        kern.contact_eval(
+        contact_eval(
             CONTACT_KIND_CODES[c.kind],
             contact_parameters(c),
             amap,

@@ -7,11 +7,14 @@ Everything is in SI units and global DOF indices of the assembled system (ask th
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
+
+from .laws import law_of
 
 ContactKind = Literal["point", "arc", "annular"]
 MotorKind = Literal["balance", "pi", "none"]
@@ -24,7 +27,7 @@ MOTOR_KIND_CODES: dict[str, int] = {"none": 0, "balance": 1, "pi": 2}
 
 @dataclass(frozen=True)
 class ContactSpec:
-    """One rotor-to-stator contact (penalty normal law, regularised Coulomb friction).
+    """One rotor-to-stator contact (a normal force law, regularised Coulomb friction).
 
     Geometry and kinematics
     -----------------------
@@ -50,7 +53,9 @@ class ContactSpec:
 
     Forces
     ------
-    While ``p > 0``: ``N = max(0, k_c p + c_c p')`` (contact damping never pulls).
+    While ``p > 0``: ``N = max(0, law(p, p'))``, by default the penalty law
+    ``k_c p + c_c p'`` (contact damping never pulls); ``law="hertz"`` is
+    ``k_c p^n + c_c p'`` (:mod:`rubsim.integrate.laws`).
     Friction uses the regularised sign ``s = tanh(v_slide / v_reg)``, so stick/slip is a smooth
     law (no chatter), the friction magnitude being ``mu N |s|`` and the friction power
     ``mu N s v_slide >= 0``. On the rotor centre: ``F = -N n - mu N s t``; on the rotor torsion
@@ -73,7 +78,7 @@ class ContactSpec:
     clearance : float
         Radial clearance delta, m; 0 or negative is a preload.
     stiffness : float
-        Contact stiffness k_c, N/m.
+        Contact stiffness k_c, N/m (N/m^n for the Hertz law).
     damping : float
         Contact damping c_c, N s/m (active only while in contact).
     friction : float
@@ -93,6 +98,12 @@ class ContactSpec:
     centre : tuple of float
         Seal centre (x, y) in the rotor's coordinates with the housing at zero displacement,
         m (:attr:`rubsim.analysis.static.SealInterference.contact_origin`).
+    law : str
+        Normal force law, a name in :data:`rubsim.integrate.laws.LAWS` (``"penalty"``,
+        ``"hertz"``).
+    law_parameters : mapping of str to float
+        The law's parameters other than ``stiffness`` and ``damping`` (Hertz:
+        ``{"exponent": 1.5}``); stored as sorted ``(name, value)`` pairs.
     """
 
     kind: ContactKind
@@ -108,8 +119,13 @@ class ContactSpec:
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     regularisation_velocity: float = 1e-3
     centre: tuple[float, float] = (0.0, 0.0)
+    law: str = "penalty"
+    law_parameters: Mapping[str, float] | tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
+        pairs = tuple(sorted(dict(self.law_parameters).items()))
+        object.__setattr__(self, "law_parameters", pairs)
+        self.law_row()  # checks the law's name and parameters
         if self.kind not in CONTACT_KIND_CODES:
             raise ValueError(f"contact kind must be one of {list(CONTACT_KIND_CODES)}")
         if len(self.rotor_dofs) != 3:
@@ -126,6 +142,15 @@ class ContactSpec:
             raise ValueError("regularisation_velocity must be > 0")
         if len(self.offset) != 3:
             raise ValueError("offset must be a 3-vector")
+
+    def law_row(self) -> np.ndarray:
+        """The force law's parameter row (:meth:`rubsim.integrate.laws.ContactLaw.row`)."""
+        law = law_of(self.law)
+        values = {k: float(v) for k, v in self.law_parameters}
+        for name in ("stiffness", "damping"):
+            if name in law.parameters:
+                values[name] = float(getattr(self, name))
+        return law.row(values)
 
     @property
     def dofs(self) -> list[int]:
@@ -308,3 +333,41 @@ class SpeedProfile:
     def __call__(self, t: np.ndarray | float) -> np.ndarray:
         """Speed at time(s) ``t``, rad/s."""
         return np.interp(t, self.times, self.speeds)
+
+
+@dataclass(frozen=True)
+class UserForce:
+    """A force rubsim does not model, as a compiled function of ``t, x, v, Omega``.
+
+    ``function`` is a numba ``@njit`` function called at every evaluation of the non-linear
+    forces (each Newton iteration of every step) as::
+
+        function(t, x, v, speed, force, dfdx, dfdv)
+
+    with ``t`` the time (s), ``x`` and ``v`` the displacements and velocities of ``dofs``
+    (in that order), ``speed`` the nominal spin speed (rad/s). It writes the generalised
+    force on ``dofs`` into ``force`` (N, N m) and, optionally, its Jacobians
+    ``d force_i / d x_j`` and ``d force_i / d v_j`` into ``dfdx``, ``dfdv``; all three come
+    in zeroed. Left zero, the Jacobians make Newton a fixed-point iteration on that force,
+    which converges for forces soft against the structure but slowly or not at all for
+    stiff ones: give them for stiff forces. The force is solved implicitly with the contacts
+    (``scheme="implicit"``) or taken from the start of the step (``"explicit"``). Example in
+    ``docs/extending.md``.
+
+    Parameters
+    ----------
+    function : numba dispatcher
+    dofs : tuple of int
+        Global DOF indices the force acts on (and depends on).
+    """
+
+    function: Callable
+    dofs: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        if not hasattr(self.function, "py_func"):
+            raise ValueError("UserForce.function must be a numba @njit function")
+        dofs = tuple(int(d) for d in self.dofs)
+        if not dofs or len(set(dofs)) != len(dofs):
+            raise ValueError("UserForce.dofs must be distinct DOF indices (at least one)")
+        object.__setattr__(self, "dofs", dofs)
