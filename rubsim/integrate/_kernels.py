@@ -10,4 +10,36 @@
 * :mod:`._step_loop`: the step loop.
 """
 
-from .bundles import *
+from ._band_solve import FIXED_BAND, linear_predictor
+from ._contact_kernel import (
+    accumulate_jacobian,
+    all_gaps_open,
+    contact_eval,
+    contact_gap,
+    contact_geometry,
+    contact_local,
+    nonlinear_eval,
+)
+from ._newton import newton_contact, small_solve
+from ._step_loop import add_unbalance, newmark_coefficients, newmark_run, speed_at
+from .bundles import *  # the row layouts and bundles
+from .motor import motor_torque_of
+
+__all__ = [
+    "FIXED_BAND",
+    "accumulate_jacobian",
+    "add_unbalance",
+    "all_gaps_open",
+    "contact_eval",
+    "contact_gap",
+    "contact_geometry",
+    "contact_local",
+    "linear_predictor",
+    "motor_torque_of",
+    "newmark_coefficients",
+    "newmark_run",
+    "newton_contact",
+    "nonlinear_eval",
+    "small_solve",
+    "speed_at",
+]
