@@ -344,6 +344,10 @@ def simulate(
         bool, typer.Option("--allow-speed-change",
                            help="--continue-from may start at another speed than it ended.")
     ] = False,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Stop (exit 3) at the first Newton solve of the "
+                           "contact force that does not converge (default: warn once).")
+    ] = False,
 ) -> None:
     """Time simulation of the rub (Newmark, implicit contact). Statistics skip --settle s."""
     from rubsim.config.loader import load_rig
@@ -373,7 +377,7 @@ def simulate(
             clearance=None if clearance is None else clearance * 1e-6, friction=friction,
             contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
             record_every=record_every, record=parse_groups(record),
-            allow_speed_change=allow_speed_change, static_state=static_state,
+            allow_speed_change=allow_speed_change, static_state=static_state, strict=strict,
         )
     except ValueError as err:  # RunOptions validates the values: each message names one
         raise UsageError(str(err)) from None
@@ -471,6 +475,10 @@ def _print_summary(summary: dict, out: Path | None) -> None:
         table.add_row(f"housing_rms_um.{k}", f"{v:.4g}")
     for st, v in summary.get("orbit_pp_um", {}).items():
         table.add_row(f"orbit_pp_um.{st}", f"x {v['x']:.3f}  y {v['y']:.3f}")
+    if summary.get("counters"):
+        table.add_row("integrator", ", ".join(f"{k} {v}" for k, v in summary["counters"].items()))
+    if summary.get("message"):
+        table.add_row("status", f"{summary['status']}: {summary['message']}")
     _console().print(table)
     if out is not None:
         _console().print(f"results written to {out}")

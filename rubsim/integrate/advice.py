@@ -18,6 +18,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .contact import contact_maps
+from .laws import law_of
 from .specs import ContactSpec
 
 
@@ -67,7 +68,9 @@ class TimeStepAdvice:
         ``m_eff = 1 / lambda_max(A^T M^-1 A)`` at the contact (relative rotor-housing motion
         in the contact plane, or along ``n`` for a point contact), kg.
     contact_frequency : float
-        ``sqrt(k_c / m_eff) / (2 pi)``, Hz.
+        ``sqrt(k_c / m_eff) / (2 pi)``, Hz, with ``k_c`` the law's linear stiffness
+        (:attr:`rubsim.integrate.laws.ContactLaw.linear_stiffness`; 0 for a law without
+        one, such as Hertz's, whose stiffness grows with the penetration).
     local_stiffness : float
         Static stiffness of the structure at the contact, ``1 / (a^T K^-1 a)`` (0 if ``K`` is
         singular there), N/m.
@@ -150,8 +153,10 @@ def time_step_advice(
                 k_loc = 1.0 / float(lam.max())
         except RuntimeError:
             k_loc = 0.0
-    f_c = np.sqrt(contact.stiffness / m_eff) / (2 * np.pi)
-    f_cpl = np.sqrt((contact.stiffness + k_loc) / m_eff) / (2 * np.pi)
+    k_c = law_of(contact.law).linear_stiffness(contact.law_row())
+    k_c = 0.0 if k_c is None else k_c  # a law stiffening with the penetration: no one value
+    f_c = np.sqrt(k_c / m_eff) / (2 * np.pi)
+    f_cpl = np.sqrt((k_c + k_loc) / m_eff) / (2 * np.pi)
     f_app = newmark_apparent_frequency(f_cpl, dt, beta, gamma) if f_cpl > 0 else 0.0
     spp = 1.0 / (f_cpl * dt) if f_cpl > 0 else np.inf
     adv = TimeStepAdvice(

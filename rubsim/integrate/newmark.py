@@ -101,8 +101,8 @@ class NewmarkIntegrator:
 
     After set-up, ``perm`` is the DOF permutation (``x_banded = x[perm]``), ``pivoted`` tells
     whether the last factorisation needed row exchanges (then the LAPACK-order solve is used),
-    ``hold_stiffness`` the drive spring of ``MotorSpec("none")``, and ``factorisations`` /
-    ``assemblies`` count the work done so far.
+    ``hold_stiffness`` the drive spring of ``MotorSpec("none")``, ``factorisations`` /
+    ``assemblies`` count the work done so far and ``bins_used`` holds the speed bins visited.
 
     Parameters
     ----------
@@ -225,6 +225,7 @@ class NewmarkIntegrator:
         self.pivoted = False
         self._lin: LinearOps | None = None
         self.factorisations = 0
+        self.bins_used: set[int] = set()  # speed bins visited by all runs so far
 
     # ----------------------------------------------------------------- set-up helpers
     @property
@@ -481,6 +482,7 @@ class NewmarkIntegrator:
                      cout=cout0, flags=flags0, energy=energy,
                      torque=self._drive_torque(xp, vp, cout0))
         starts, stops, run_bins = self.bins.runs(state.time, dt, n_steps)
+        self.bins_used.update(int(b) for b in run_bins)
         counters = np.zeros(N_COUNTERS, dtype=np.int64)
         for k0, k1, b in zip(starts, stops, run_bins, strict=True):
             lin = self._linear_ops(int(b))

@@ -93,6 +93,10 @@ class RunOptions:
         equilibrium with the weight on the static reactions, or the seed paper's eq. 25
         (weight on the linearised films, ``x_s = K(Omega)^-1 W``). The run starts from it and
         places the seal in it.
+    strict : bool
+        Stop with :class:`rubsim.integrate.NewtonNotConverged` at the first Newton solve of
+        the contact force that does not converge (default: accept the last iterate, count
+        it, and warn once at the end with the count and the first time and step).
     """
 
     duration: float
@@ -112,6 +116,7 @@ class RunOptions:
     record: tuple[str, ...] = RECORD_GROUPS
     allow_speed_change: bool = False
     static_state: Literal["film_equilibrium", "linearised"] | None = None
+    strict: bool = False
 
     def __post_init__(self) -> None:
         # Every number finite and in its plausible range (rubsim.config.limits), then the
@@ -138,6 +143,8 @@ class RunOptions:
             if getattr(self, name) not in allowed:
                 names = [repr(a) for a in allowed if a is not None]
                 raise InputError(f"{name}: must be {', '.join(names[:-1])} or {names[-1]}")
+        if not isinstance(self.strict, bool):
+            raise InputError(f"strict: expected true or false, got {self.strict!r}")
         lim.BANDWIDTH_HZ.check(self.motor_bandwidth_hz, "motor_bandwidth_hz")
         if self.settle is not None:
             check_settle(self.settle, self.duration)

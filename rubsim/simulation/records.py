@@ -93,7 +93,8 @@ class RecordPlan:
     stations : dict[str, int]
         Station label -> 0-based node.
     probes : numpy.ndarray
-        Global DOF probed: (x, y, rz) per station, the housing's 6 DOF, the drive rz.
+        Global DOF whose displacements are probed: (x, y, rz) per station, the housing's 6
+        DOF, the drive rz.
     groups : tuple of str
     every : int
         Keep every so many steps.
@@ -109,6 +110,11 @@ class RecordPlan:
     every: int
     housing: bool
     contact_station: str
+
+    @property
+    def velocity_probes(self) -> np.ndarray:
+        """Global DOF whose velocities are recorded: only the drive rz (``drive_speed``)."""
+        return self.probes[-1:]
 
     @classmethod
     def of(cls, rig: Rig, groups: tuple[str, ...] = GROUPS, every: int = 1) -> RecordPlan:

@@ -160,6 +160,19 @@ class SimulationResult:
         return json.loads(self.dataset.attrs.get("counters", "{}"))
 
     @property
+    def status(self) -> int | None:
+        """The run's scipy-style status: 0 finished, 1 finished with Newton solves that did
+        not converge (:mod:`rubsim.integrate.diagnostics`); None in files of earlier
+        versions."""
+        value = self.counters.get("status")
+        return None if value is None else int(value)
+
+    @property
+    def message(self) -> str:
+        """What :attr:`status` means for this run ("" in files of earlier versions)."""
+        return str(self.counters.get("message", ""))
+
+    @property
     def all_stations(self) -> list[str]:
         """Every labelled station recorded (several labels may name one node)."""
         return [str(s) for s in self.dataset["station"].values]
@@ -197,6 +210,11 @@ class SimulationResult:
     def summary(self, settle: float) -> dict:
         """The headline numbers of the run, in the field's units (µm, µrad, rpm, N).
 
+        Besides the statistics after ``settle``, it holds the run's ``status`` and
+        ``message`` and the integrator's ``counters`` over the whole run (Newton iterations
+        and failures, the most iterations in a step, factorisations, assemblies, contact
+        events, speed bins used).
+
         Parameters
         ----------
         settle : float
@@ -214,6 +232,10 @@ class SimulationResult:
             "wall_s": counters.get("wall_s"),
             "dof": counters.get("dof"),
             "settle_s": settle,
+            "status": counters.get("status"),
+            "message": counters.get("message"),
+            "counters": {k: v for k, v in counters.items()
+                         if k not in ("wall_s", "dof", "status", "message")},
         }
         if "in_contact" in ds:
             events, touching, n, last = 0, 0, 0, None

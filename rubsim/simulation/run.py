@@ -25,6 +25,13 @@ from rubsim.assembly import assemble
 from rubsim.dofs import HOUSING_DOF
 from rubsim.errors import InputError
 from rubsim.integrate.advice import newmark_apparent_frequency, time_step_advice
+from rubsim.integrate.diagnostics import (
+    STATUS_NEWTON_FAILED,
+    STATUS_OK,
+    NewtonWarning,
+    newton_failure_text,
+    status_message,
+)
 from rubsim.integrate.newmark import NewmarkIntegrator
 from rubsim.integrate.specs import (
     ContactSpec,
@@ -33,6 +40,7 @@ from rubsim.integrate.specs import (
     Unbalance,
     rotor_polar_inertia,
 )
+from rubsim.integrate.state import NewmarkResult
 from rubsim.model.rig import Rig
 from rubsim.simulation.advice_cache import cached_warnings
 from rubsim.simulation.budget import CHUNK_STEPS, check_fits, estimate
@@ -175,9 +183,62 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
         contacts=contacts,
         motor=_motor(rig, opts, system.M),
         scheme=opts.contact_scheme,
+        strict=opts.strict,
         divergence_bound=bound,
         dof_names=dofs.names(),
     )
+
+
+class RunTally:
+    """The integrator's counters of a run done in chunks, and its status.
+
+    Sums the counters of each chunk's :class:`~rubsim.integrate.state.NewmarkResult`
+    (``max_newton_iterations``: the largest; ``speed_bins_used``: the integrator's distinct
+    bins), keeps the first Newton failure (time, and step counted from the start of the
+    run), and gives the scipy-style ``status`` and ``message`` of the whole run.
+    """
+
+    def __init__(self, dof: int) -> None:
+        self.values = {"steps": 0, "newton_iterations": 0, "max_newton_iterations": 0,
+                       "newton_failures": 0, "factorisations": 0, "assemblies": 0,
+                       "contact_events": 0, "speed_bins_used": 0, "dof": int(dof),
+                       "wall_s": 0.0}
+        self.first_failure: tuple[float, int] | None = None
+
+    def add(self, res: NewmarkResult, integrator: NewmarkIntegrator) -> None:
+        """Count one chunk."""
+        v = self.values
+        if res.newton_failures and self.first_failure is None:
+            self.first_failure = (res.first_newton_failure_time,
+                                  v["steps"] + res.first_newton_failure_step)
+        for key in ("newton_iterations", "newton_failures", "factorisations", "assemblies",
+                    "contact_events", "steps"):
+            v[key] += int(getattr(res, key))
+        v["max_newton_iterations"] = max(v["max_newton_iterations"], res.max_newton_iterations)
+        v["speed_bins_used"] = len(integrator.bins_used)
+
+    @property
+    def status(self) -> int:
+        """0 finished, 1 finished with Newton solves that did not converge."""
+        return STATUS_NEWTON_FAILED if self.values["newton_failures"] else STATUS_OK
+
+    @property
+    def message(self) -> str:
+        """What :attr:`status` means for this run."""
+        t, k = self.first_failure or (float("nan"), 0)
+        return status_message(self.status, self.values["newton_failures"], t, k)
+
+    def counters(self) -> dict:
+        """The counters with ``status`` and ``message`` (the results file's ``counters``)."""
+        return {**self.values, "status": self.status, "message": self.message}
+
+    def warn(self) -> None:
+        """One :class:`~rubsim.integrate.diagnostics.NewtonWarning` for the whole run, if any
+        Newton solve did not converge."""
+        if self.first_failure is not None:
+            t, k = self.first_failure
+            warnings.warn(newton_failure_text(self.values["newton_failures"], t, k),
+                          NewtonWarning, stacklevel=3)
 
 
 def warn_unresolved_modes(rig: Rig, speed: float, dt: float) -> list[str]:
@@ -248,10 +309,18 @@ def simulate(
     -------
     SimulationResult
 
+    Its ``counters`` hold every counter of the integrator (steps, Newton iterations, the
+    most in one step, Newton failures, factorisations, assemblies, contact events, speed
+    bins used) and the run's scipy-style ``status`` and ``message``. Newton solves that did
+    not converge give one :class:`~rubsim.integrate.diagnostics.NewtonWarning` for the whole
+    run (their count, the first time and step).
+
     Raises
     ------
     rubsim.integrate.newmark.SimulationDiverged
         With the time, step and DOF where the state blew up.
+    rubsim.integrate.diagnostics.NewtonNotConverged
+        With ``options.strict``, at the first Newton solve that does not converge.
     ValueError
         For options that do not fit the rig, or a run too large for the memory, the disk or
         the step limit (see :mod:`rubsim.simulation.budget`).
@@ -278,29 +347,30 @@ def simulate(
         state = integrator.initial_state(x0, v0)
     plan = RecordPlan.of(rig, options.record, options.record_every)
     sink = FileSink(plan, out) if out is not None else MemorySink(plan)
-    counters = {"steps": 0, "newton_iterations": 0, "factorisations": 0, "contact_events": 0,
-                "dof": int(rig.dofs.size), "wall_s": 0.0}
+    tally = RunTally(rig.dofs.size)
     n_left, first = options.n_steps, True
     phase(f"stepping ({options.n_steps:,} steps)")
     while n_left > 0:
         n = min(n_left, _CHUNK_STEPS)
         # keep chunks aligned with the recording stride
         n = n - n % options.record_every if n < n_left else n
-        res = integrator.run(n, state, probes=plan.probes, record_every=options.record_every)
+        res = integrator.run(n, state, probes=plan.probes, velocity_probes=plan.velocity_probes,
+                             record_every=options.record_every, warn=False)
         state = res.final_state
         n_left -= n
-        for key in ("steps", "newton_iterations", "factorisations", "contact_events"):
-            counters[key] += int(getattr(res, key))
-        counters["wall_s"] = float(wallclock.perf_counter() - t_wall)
+        tally.add(res, integrator)
+        tally.values["wall_s"] = float(wallclock.perf_counter() - t_wall)
         sink.append(plan.chunk(res, first), final_state_variables(state),
-                    {**run_attrs(rig, options, counters, state, plan, fingerprint, False),
-                     **seal_attrs})
+                    {**run_attrs(rig, options, tally.counters(), state, plan, fingerprint,
+                                 False), **seal_attrs})
         first = False
         del res
         if progress is not None:
             progress(1.0 - n_left / options.n_steps)
+    tally.warn()
     final = final_state_variables(state)
-    attrs = {**run_attrs(rig, options, counters, state, plan, fingerprint, True), **seal_attrs}
+    attrs = {**run_attrs(rig, options, tally.counters(), state, plan, fingerprint, True),
+             **seal_attrs}
     if out is None:
         return SimulationResult(sink.finish(final, attrs))
     return SimulationResult.load(sink.finish(final, attrs))
