@@ -5,8 +5,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from rubsim.config.loader import load_rig
-from rubsim.integrate import NewmarkIntegrator, Unbalance
-from rubsim.integrate import _jit_cache
+from rubsim.integrate import NewmarkIntegrator, Unbalance, _jit_cache
 from rubsim.simulation.records import RecordPlan, drive_node
 
 
