@@ -88,14 +88,6 @@ __all__ = [
 ]
 
 
-def _as_profile(speed: float | SpeedProfile | tuple[np.ndarray, np.ndarray]) -> SpeedProfile:
-    if isinstance(speed, SpeedProfile):
-        return speed
-    if isinstance(speed, tuple):
-        return SpeedProfile(np.asarray(speed[0]), np.asarray(speed[1]))
-    return SpeedProfile.constant(float(speed))
-
-
 class NewmarkIntegrator:
     """Set up once, then :meth:`run` (and continue) as often as needed.
 
@@ -180,7 +172,7 @@ class NewmarkIntegrator:
             raise ValueError("newton_max_iter must be >= 1")
         self.dt, self.beta, self.gamma, self.scheme = float(dt), float(beta), float(gamma), scheme
         self.coef = _step_loop.newmark_coefficients(self.dt, self.beta, self.gamma)
-        self.profile = _as_profile(speed)
+        self.profile = SpeedProfile.of(speed)
         self.contacts = list(contacts)
         self.unbalances = list(unbalances)
         self.motor = motor
@@ -323,19 +315,9 @@ class NewmarkIntegrator:
         flags = np.zeros(nc, dtype=np.int64)
         if m:
             pos = self.nl.pos
-            self._nl_eval(
-                self.nl,
-                float(t),
-                np.ascontiguousarray(xp[pos]),
-                np.ascontiguousarray(vp[pos]),
-                float(speed),
-                g,
-                dummy,
-                dummy.copy(),
-                cout,
-                flags,
-                np.zeros((4, 5)),
-            )
+            self._nl_eval(self.nl, float(t), np.ascontiguousarray(xp[pos]),
+                          np.ascontiguousarray(vp[pos]), float(speed), g, dummy, dummy.copy(),
+                          cout, flags, np.zeros((4, 5)))
         return g, cout, flags
 
     def _forcing(self, state: NewmarkState) -> Forcing:
@@ -403,18 +385,10 @@ class NewmarkIntegrator:
         a = np.empty(n)
         a[self.perm] = ap
         power = cout[:, O_FRICTION] * cout[:, O_SLIDE]
-        return NewmarkState(
-            x=x,
-            v=v,
-            a=a,
-            time=float(t0),
-            angle=float(angle0),
-            speed=float(w0),
-            integrator=float(integ),
-            friction_energy=np.zeros(len(self.contacts)),
-            friction_power=power,
-            in_contact=flags,
-        )
+        return NewmarkState(x=x, v=v, a=a, time=float(t0), angle=float(angle0),
+                            speed=float(w0), integrator=float(integ),
+                            friction_energy=np.zeros(len(self.contacts)),
+                            friction_power=power, in_contact=flags)
 
     # ----------------------------------------------------------------- running
     def run(
@@ -457,13 +431,11 @@ class NewmarkIntegrator:
         NewtonNotConverged
             With ``strict``, at the first Newton solve that does not converge.
         """
-        n, nc, dt = self.n, len(self.contacts), self.dt
+        nc, dt = len(self.contacts), self.dt
         record_every = max(1, int(record_every))
-        fact0, asm0 = self._reported
         frc = self._forcing(state)
-        xp = np.ascontiguousarray(state.x[self.perm], dtype=np.float64)
-        vp = np.ascontiguousarray(state.v[self.perm], dtype=np.float64)
-        ap = np.ascontiguousarray(state.a[self.perm], dtype=np.float64)
+        xp, vp, ap = (np.ascontiguousarray(q[self.perm], dtype=np.float64)
+                      for q in (state.x, state.v, state.a))
         scal = np.array([state.speed, state.angle])
         g_nl, cout0, flags0 = self._eval_nl(state.time, xp, vp, state.speed)
         energy = (
@@ -476,7 +448,7 @@ class NewmarkIntegrator:
         probe_dofs = np.asarray(probes, dtype=np.int64)
         vprobe_dofs = probe_dofs if velocity_probes is None else np.asarray(
             velocity_probes, dtype=np.int64)
-        rec = make_records(n_steps, n, self.nl_dofs.size, nc, self.iperm[probe_dofs],
+        rec = make_records(n_steps, self.n, self.nl_dofs.size, nc, self.iperm[probe_dofs],
                            self.iperm[vprobe_dofs], record_every, state_every, record_nl_forces)
         record_start(rec, angle=state.angle, speed=state.speed, xp=xp, vp=vp, g_nl=g_nl,
                      cout=cout0, flags=flags0, energy=energy,
@@ -495,36 +467,37 @@ class NewmarkIntegrator:
             if status == 2:
                 raise NewtonNotConverged(state.time + int(step) * dt, int(step),
                                          self.newton_max_iter)
-        self._reported = (self.factorisations, self.assemblies)
-        x, v, a = np.empty(n), np.empty(n), np.empty(n)
+        x, v, a = np.empty(self.n), np.empty(self.n), np.empty(self.n)
         x[self.perm], v[self.perm], a[self.perm] = xp, vp, ap
         integ = state.integrator
         if self.motor is not None and self.motor.kind == "pi":
             integ = state.integrator + state.x[self.motor.dof] - x[self.motor.dof]
         final = NewmarkState(
-            x=x,
-            v=v,
-            a=a,
-            time=float(state.time + n_steps * dt),
-            angle=float(scal[1]),
-            speed=float(scal[0]),
-            integrator=float(integ),
-            friction_energy=energy.copy(),
-            friction_power=power.copy(),
-            in_contact=flags.copy(),
+            x=x, v=v, a=a, time=float(state.time + n_steps * dt), angle=float(scal[1]),
+            speed=float(scal[0]), integrator=float(integ), friction_energy=energy.copy(),
+            friction_power=power.copy(), in_contact=flags.copy(),
         )
+        return self._result(state.time, n_steps, rec, final, counters, run_bins, probe_dofs,
+                            record_every, state_every, warn)
+
+    def _result(self, t0: float, n_steps: int, rec, final: NewmarkState, counters: np.ndarray,
+                run_bins: np.ndarray, probe_dofs: np.ndarray, record_every: int,
+                state_every: int, warn: bool) -> NewmarkResult:
+        """The result of a run from its records and counters (and the Newton warning)."""
+        dt = self.dt
+        fact0, asm0 = self._reported
+        self._reported = (self.factorisations, self.assemblies)
         failures = int(counters[C_NEWTON_FAIL])
         first_step = int(counters[C_FIRST_FAIL_STEP]) if failures else 0
-        first_time = state.time + first_step * dt if failures else np.nan
+        first_time = t0 + first_step * dt if failures else np.nan
         status = STATUS_NEWTON_FAILED if failures else STATUS_OK
         if failures and warn:
             warnings.warn(newton_failure_text(failures, first_time, first_step), NewtonWarning,
-                          stacklevel=2)
+                          stacklevel=3)
         state_x, state_v = unpermuted_states(rec, self.perm)
-        n_rec = n_steps // record_every + 1
         n_st = n_steps // state_every + 1 if state_every > 0 else 0
         return NewmarkResult(
-            time=state.time + dt * np.arange(n_steps + 1),
+            time=t0 + dt * np.arange(n_steps + 1),
             speed=rec.speed,
             angle=rec.angle,
             normal_force=rec.normal,
@@ -534,10 +507,10 @@ class NewmarkIntegrator:
             in_contact=rec.flag.astype(bool),
             motor_torque=rec.torque,
             probe_dofs=probe_dofs,
-            probe_time=state.time + dt * record_every * np.arange(n_rec),
+            probe_time=t0 + dt * record_every * np.arange(n_steps // record_every + 1),
             probe_x=rec.probe_x,
             probe_v=rec.probe_v,
-            state_time=(state.time + dt * state_every * np.arange(n_st)),
+            state_time=t0 + dt * state_every * np.arange(n_st),
             state_x=state_x,
             state_v=state_v,
             nl_dofs=self.nl_dofs.copy(),

@@ -321,6 +321,15 @@ class SpeedProfile:
         object.__setattr__(self, "speeds", w)
 
     @classmethod
+    def of(cls, speed: float | SpeedProfile | tuple[np.ndarray, np.ndarray]) -> SpeedProfile:
+        """A profile from a constant speed, a profile, or ``(times, speeds)``."""
+        if isinstance(speed, SpeedProfile):
+            return speed
+        if isinstance(speed, tuple):
+            return cls(np.asarray(speed[0]), np.asarray(speed[1]))
+        return cls.constant(float(speed))
+
+    @classmethod
     def constant(cls, speed: float) -> SpeedProfile:
         """A constant speed, rad/s."""
         return cls(np.array([0.0]), np.array([float(speed)]))
