@@ -88,8 +88,9 @@ class ContactLaw:
     linear_stiffness : callable
         ``row -> N/m`` for the time-step advice (the contact frequency), or ``None`` when
         the law has no stiffness independent of the penetration.
-    probe_penetration : float
-        A penetration (m) at which the generic test checks the Jacobian.
+    example : dict
+        Typical parameter values, with ``probe_penetration`` (m) the point at which the
+        generic test (``tests/integrate/test_contact_laws.py``) checks the derivatives.
     """
 
     name: str
@@ -99,6 +100,7 @@ class ContactLaw:
     defaults: dict[str, float] = field(default_factory=dict)
     bounds: dict[str, tuple[float, float]] = field(default_factory=dict)
     linear_stiffness: Callable[[np.ndarray], float | None] = _no_hint
+    example: dict[str, float] = field(default_factory=dict)
     probe_penetration: float = 1e-5
 
     def __post_init__(self) -> None:
@@ -138,10 +140,12 @@ LAWS: dict[str, ContactLaw] = {
     "penalty": ContactLaw(
         "penalty", 0, penalty, ("stiffness", "damping"), {"damping": 0.0},
         linear_stiffness=lambda row: float(row[0]),
+        example={"stiffness": 3e7, "damping": 150.0},
     ),
     "hertz": ContactLaw(
         "hertz", 1, hertz, ("stiffness", "damping", "exponent"),
         {"damping": 0.0, "exponent": 1.5}, bounds={"exponent": (1.0, 3.0)},
+        example={"stiffness": 3e10, "damping": 150.0, "exponent": 1.5},
     ),
 }
 

@@ -26,12 +26,16 @@ HOUSING = (3, 4, 5, 6, 7, 8)
 
 
 def _law_contact(law: str, kind: str, **kw) -> ContactSpec:
+    """A contact with the law's example parameters (``ContactLaw.example``)."""
+    example = dict(LAWS[law].example) if law in LAWS else {}
+    stiffness, damping = example.pop("stiffness", 3e7), example.pop("damping", 0.0)
+    kw.setdefault("law_parameters", example)
     return ContactSpec(
         kind,
         ROTOR,
         clearance=2e-5,
-        stiffness=3e7,
-        damping=150.0,
+        stiffness=stiffness,
+        damping=damping,
         friction=0.3,
         rotor_radius=0.02,
         housing_dofs=HOUSING,
@@ -48,7 +52,7 @@ def _law_contact(law: str, kind: str, **kw) -> ContactSpec:
 def test_law_derivatives_match_finite_differences(name, pd):
     """dN/dp and dN/dp' of the law's own function (the generic check of a law)."""
     law = LAWS[name]
-    row = law.row({"stiffness": 3e7, "damping": 150.0})
+    row = law.row(law.example)
     p = law.probe_penetration
 
     def n_of(pp, pdd):
@@ -95,7 +99,10 @@ def test_contact_jacobian_with_every_law(name, kind):
     fd_v = np.column_stack([(g_of(u, v + hv * e)[0] - g_of(u, v - hv * e)[0]) / (2 * hv)
                             for e in eye])
     np.testing.assert_allclose(ju, fd_u, rtol=1e-5, atol=1e-6 * np.abs(fd_u).max())
-    np.testing.assert_allclose(jv, fd_v, rtol=1e-5, atol=1e-6 * np.abs(fd_v).max())
+    # (a velocity change of 1 m/s weighs as one of 1 µm: a law without damping has a jv of
+    # friction terms only, and rounding noise on the others)
+    scale_v = max(np.abs(fd_v).max(), 1e-6 * np.abs(fd_u).max())
+    np.testing.assert_allclose(jv, fd_v, rtol=1e-5, atol=1e-6 * scale_v)
 
 
 def test_law_parameters_are_checked():
