@@ -106,3 +106,23 @@ def test_simulate_strict_raises(one_newton_iteration):
     opts = RunOptions(duration=0.2, speed_rpm=1090, strict=True)
     with pytest.raises(NewtonNotConverged):
         simulate(rig, opts)
+
+
+def test_cli_strict_exits_3_and_the_summary_shows_the_status(one_newton_iteration):
+    import json
+
+    from typer.testing import CliRunner
+
+    from rubsim.cli import app
+
+    base = ["simulate", "modarot", "--speed", "1090", "--duration", "0.2", "--settle", "0"]
+    runner = CliRunner()
+    res = runner.invoke(app, [*base, "--strict"])
+    assert res.exit_code == 3, res.output
+    errors = [line for line in res.output.splitlines() if line.startswith("error:")]
+    assert len(errors) == 1 and "did not converge in 1 iterations" in errors[0]
+    res = runner.invoke(app, [*base, "--summary-json"])
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.stdout[res.stdout.index("{"):])
+    assert summary["status"] == STATUS_NEWTON_FAILED
+    assert summary["counters"]["newton_failures"] > 0
