@@ -1,7 +1,7 @@
 """The plain-data bundles the compiled step loop takes, and the layouts of their rows.
 
 Every bundle is a ``namedtuple`` (numba passes them to the kernels as typed tuples) and is
-built by keyword on the Python side (:mod:`.speed_bins`, :mod:`.newmark`,
+built by keyword on the Python side (:mod:`.band_ops`, :mod:`.newmark`,
 :mod:`.run_records`). All DOF indices inside are positions in the bandwidth-reduced
 (permuted) ordering.
 """

@@ -25,7 +25,7 @@ _CACHE: dict[Callable, tuple[Callable, Callable]] = {}
 
 def _copy(dispatcher, overrides: dict, **flags):
     """A new (uncached) njit function with ``dispatcher``'s code and some globals replaced."""
-    py = dispatcher.py_func
+    py = getattr(dispatcher, "py_func", dispatcher)  # (a plain function with the JIT off)
     glb = dict(py.__globals__)
     glb.update(overrides)
     func = types.FunctionType(py.__code__, glb, py.__name__, py.__defaults__, py.__closure__)

@@ -374,7 +374,9 @@ class UserForce:
     dofs: tuple[int, ...]
 
     def __post_init__(self) -> None:
-        if not hasattr(self.function, "py_func"):
+        from numba.core.config import DISABLE_JIT
+
+        if not (hasattr(self.function, "py_func") or (DISABLE_JIT and callable(self.function))):
             raise ValueError("UserForce.function must be a numba @njit function")
         dofs = tuple(int(d) for d in self.dofs)
         if not dofs or len(set(dofs)) != len(dofs):

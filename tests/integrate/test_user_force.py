@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 from numba import njit
+from numba.core.config import DISABLE_JIT
 
 from rubsim.integrate import ContactSpec, NewmarkIntegrator, Unbalance, UserForce
 
@@ -59,8 +60,9 @@ def test_user_force_with_a_contact():
 
 
 def test_user_force_is_checked():
-    with pytest.raises(ValueError, match="numba @njit"):
-        UserForce(lambda *a: None, (0,))
+    if not DISABLE_JIT:  # (with the JIT off every function is a plain one)
+        with pytest.raises(ValueError, match="numba @njit"):
+            UserForce(lambda *a: None, (0,))
     with pytest.raises(ValueError, match="distinct"):
         UserForce(spring_damper_unbalance, (0, 0))
     with pytest.raises(ValueError, match="must be in 0..1"):
