@@ -6,12 +6,17 @@ takes a function as an argument (it is recompiled in every process), so rather t
 every run, a run with a :class:`~rubsim.integrate.specs.UserForce` gets its own copies of
 the three functions on the way to the hook (``nonlinear_eval``, ``newton_contact``,
 ``newmark_run``), with the hook name bound to the user's compiled function. The copies are
-compiled once per process and user function (a few seconds; not cached on disk: the user's
-function may change between runs), then kept for the life of the process.
+cached on disk beside the kernels under a name that hashes the user function's whole source
+file (its module's constants are compiled in), so they compile once (several seconds) and
+later processes load them; a user function without a source file (typed in a console) is
+compiled once per process. A change of a kernel module drops them with the other kernels
+(:mod:`._jit_cache`).
 """
 
 from __future__ import annotations
 
+import hashlib
+import inspect
 import types
 from collections.abc import Callable
 
@@ -23,15 +28,32 @@ from .bundles import FASTMATH
 _CACHE: dict[Callable, tuple[Callable, Callable]] = {}
 
 
-def _copy(dispatcher, overrides: dict, **flags):
-    """A new (uncached) njit function with ``dispatcher``'s code and some globals replaced."""
+def user_key(user_function: Callable) -> str | None:
+    """A short hash naming the user function and the whole file it is defined in (its
+    module's constants are compiled in), or None when it has no source file (then the copies
+    are not cached on disk)."""
+    py = getattr(user_function, "py_func", user_function)
+    try:
+        path = inspect.getsourcefile(py)
+        with open(path, "rb") as fh:  # (path None: TypeError)
+            source = fh.read()
+    except (TypeError, OSError):
+        return None
+    h = hashlib.sha256(source)
+    h.update(f"{py.__module__}.{py.__qualname__}".encode())
+    return h.hexdigest()[:16]
+
+
+def _copy(dispatcher, overrides: dict, suffix: str, cache: bool, **flags):
+    """A new njit function with ``dispatcher``'s code and some globals replaced, named
+    ``<name>_user_<suffix>`` (its own entry in numba's cache)."""
     py = getattr(dispatcher, "py_func", dispatcher)  # (a plain function with the JIT off)
     glb = dict(py.__globals__)
     glb.update(overrides)
     func = types.FunctionType(py.__code__, glb, py.__name__, py.__defaults__, py.__closure__)
-    func.__qualname__ = py.__qualname__ + "_user"
+    func.__qualname__ = f"{py.__qualname__}_user_{suffix}"
     func.__doc__ = py.__doc__
-    return njit(cache=False, **flags)(func)
+    return njit(cache=cache, **flags)(func)
 
 
 def step_loop_with(user_function: Callable) -> tuple[Callable, Callable]:
@@ -44,11 +66,16 @@ def step_loop_with(user_function: Callable) -> tuple[Callable, Callable]:
     """
     if user_function in _CACHE:
         return _CACHE[user_function]
-    nl_eval = _copy(_contact_kernel.nonlinear_eval, {"user_force_hook": user_function})
-    newton = _copy(_newton.newton_contact, {"nonlinear_eval": nl_eval})
+    key = user_key(user_function)
+    cache, suffix = key is not None, key or "live"
+    nl_eval = _copy(_contact_kernel.nonlinear_eval, {"user_force_hook": user_function},
+                    suffix, cache)
+    newton = _copy(_newton.newton_contact, {"nonlinear_eval": nl_eval}, suffix, cache)
     run = _copy(
         _step_loop.newmark_run,
         {"nonlinear_eval": nl_eval, "newton_contact": newton},
+        suffix,
+        cache,
         fastmath=FASTMATH,
     )
     _CACHE[user_function] = (run, nl_eval)

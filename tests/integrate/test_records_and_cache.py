@@ -48,3 +48,30 @@ def test_cache_guard_drops_stale_kernels(tmp_path):
     assert not _jit_cache.refresh(tmp_path) and kernel.exists()  # unchanged sources: kept
     (tmp_path / "laws.py").write_text("# a new law\n")  # a callee changes, not the loop
     assert _jit_cache.refresh(tmp_path) and not kernel.exists()
+
+
+def test_user_force_copies_are_cached_under_a_hash_of_their_source_file(tmp_path):
+    """Another file content (a constant changed) or another function: another cache entry;
+    no source file: not cached on disk."""
+    import importlib.util
+
+    from rubsim.integrate.specialise import user_key
+
+    def load(text, name):
+        path = tmp_path / f"{name}.py"
+        path.write_text(text)
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return mod
+
+    body = "K = {}\ndef f(t, x, v, w, out, jx, jv):\n    out[0] = -K * x[0]\n" \
+           "def g(t, x, v, w, out, jx, jv):\n    out[0] = 0.0\n"
+    a = load(body.format(1.0), "user_a")
+    key = user_key(a.f)
+    assert key is not None and key != user_key(a.g)
+    assert user_key(load(body.format(1.0), "user_a").f) == key
+    assert user_key(load(body.format(2.0), "user_a").f) != key  # K changed in the file
+    namespace: dict = {}
+    exec(compile("def h(*a):\n    pass\n", "<console>", "exec"), namespace)
+    assert user_key(namespace["h"]) is None
