@@ -73,5 +73,5 @@ def test_user_force_copies_are_cached_under_a_hash_of_their_source_file(tmp_path
     assert user_key(load(body.format(1.0), "user_a").f) == key
     assert user_key(load(body.format(2.0), "user_a").f) != key  # K changed in the file
     namespace: dict = {}
-    exec(compile("def h(*a):\n    pass\n", "<console>", "exec"), namespace)
+    exec(compile("def h(*a):\n    pass\n", "<console>", "exec"), namespace)  # noqa: S102
     assert user_key(namespace["h"]) is None
