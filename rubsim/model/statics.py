@@ -14,6 +14,7 @@ import scipy.sparse.linalg as spla
 
 from rubsim.assembly import assemble_components, weight_vector
 from rubsim.dofs import DofMap
+from rubsim.errors import InputError
 from rubsim.model.interface import constrained_keys
 from rubsim.model.rig import Rig
 
@@ -126,12 +127,12 @@ def check_supported(rig: Rig) -> None:
                 names.append(b.name or f"bearing{i + 1}")
         coeff = f"k{axis}{axis}"
         if not arms:
-            raise ValueError(
+            raise InputError(
                 f"the rotor is not supported {words[axis]}: no bearing has {coeff} > 0, so the "
                 "static stiffness is singular (the rotor is a mechanism)"
             )
         if np.ptp(arms) <= 1e-9 * span:
-            raise ValueError(
+            raise InputError(
                 f"the rotor is not supported {words[axis]}: only {', '.join(names)} "
                 f"({coeff} > 0) hold it, at one axial position of the rigid rotor, so it can "
                 "tilt freely; it needs supports at two axial positions in each direction"
@@ -156,7 +157,7 @@ def support_reactions(rig: Rig) -> np.ndarray:
         If fewer than two bearings support the rotor.
     """
     if len(rig.bearings) < 2:
-        raise ValueError("the static bearing loads need at least two bearings")
+        raise InputError("the static bearing loads need at least two bearings")
     dofs, K, f = _rotor_stiffness(rig)
     pins = {dofs.rotor(b.node, d) for b in rig.bearings for d in ("x", "y")}
     fixed = pins | set(dofs.rotor_dofs("rz"))  # torsion takes no weight
