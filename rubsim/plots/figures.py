@@ -6,6 +6,7 @@ here needs a display or changes the global backend; saving renders through Agg.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -166,6 +167,39 @@ def positive_floor(amplitude: np.ndarray, decades: float = 5.0) -> float:
     """
     top = float(np.nanmax(amplitude)) if np.size(amplitude) else 1.0
     return top * 10.0 ** (-decades) if top > 0 else 1e-12
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def power_of_ten_label(value: float, pos: int | None = None) -> str:
+    """Tick label of a log axis: "10⁻³" at a decade (Unicode superscripts, the same text as
+    matplotlib's default "$10^{-3}$" without its mathtext parser, which costs more than the
+    rest of a report figure), the value in ``%.3g`` between decades.
+
+    Parameters
+    ----------
+    value : float
+        Tick value.
+    pos : int, optional
+        Tick position (unused; the matplotlib formatter signature).
+    """
+    if not value > 0 or not math.isfinite(value):
+        return ""
+    exponent = math.log10(value)
+    if abs(exponent - round(exponent)) < 1e-9:
+        return "10" + str(round(exponent)).translate(_SUPERSCRIPT)
+    return f"{value:.3g}"
+
+
+def plain_log_labels(fig: Figure) -> None:
+    """Label every log axis of ``fig`` with :func:`power_of_ten_label` (no mathtext)."""
+    from matplotlib.ticker import FuncFormatter
+
+    for ax in fig.axes:
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log":
+                axis.set_major_formatter(FuncFormatter(power_of_ten_label))
 
 
 def save_figure(fig: Figure, path: str | Path, dpi: int = REPORT_DPI) -> Path:

@@ -73,11 +73,21 @@ def _windowed_rfft(
     average: int | None,
     overlap: float,
     detrend: DetrendKind,
+    fast: bool = False,
 ) -> tuple[NDArray[np.complex128], NDArray[np.float64], int]:
-    """Rows of rfft of the detrended, windowed segments; returns (X, w, nfft)."""
+    """Rows of rfft of the detrended, windowed segments; returns (X, w, nfft).
+
+    ``fast`` (with ``nfft`` None) zero-pads each segment to the next length with small prime
+    factors (``scipy.fft.next_fast_len``): a prime length such as 70,001 samples costs
+    about 20 times as much.
+    """
     x = np.asarray(x, dtype=float)
     segs = detrend_rows(segments(x, average, overlap), detrend)
     length = segs.shape[1]
+    if nfft is None and fast:
+        from scipy.fft import next_fast_len
+
+        nfft = next_fast_len(length, real=True)
     nfft = length if nfft is None else int(nfft)
     if nfft < length:
         raise ValueError(f"nfft={nfft} is shorter than the segment ({length} samples)")
@@ -188,7 +198,10 @@ def band_rms(
     """RMS of a record in the band ``f_lo <= f <= f_hi``, optionally differentiated.
 
     Sums the power-scaled (``sum(w**2)``) one-sided spectrum over the band (Parseval); the
-    mean of each segment is removed first, so DC never counts. The ``derivative``-th time derivative is taken in the frequency domain by weighting each bin
+    mean of each segment is removed first, so DC never counts. Each segment is zero-padded
+    to a fast FFT length (at most a few per cent longer): the band sum is then taken on a
+    slightly finer frequency grid, with the scaling ``nfft · sum(w**2)`` that keeps Parseval
+    exact, so the whole band is still the record's windowed RMS. The ``derivative``-th time derivative is taken in the frequency domain by weighting each bin
     with ``|jω|^(2·derivative)``; negative values integrate (``f_lo`` must then be > 0).
 
     Parameters
@@ -219,10 +232,10 @@ def band_rms(
         raise ValueError("need 0 <= f_lo <= f_hi")
     if derivative < 0 and f_lo <= 0.0:
         raise ValueError("integration (derivative < 0) needs f_lo > 0")
-    X, w, nfft = _windowed_rfft(x, window, None, average, overlap, "mean")
+    X, w, nfft = _windowed_rfft(x, window, None, average, overlap, "mean", fast=True)
     f = np.fft.rfftfreq(nfft, d=1.0 / fs)
     mean_square = _one_sided_factor(nfft) * np.mean(np.abs(X) ** 2, axis=0)
-    mean_square /= w.size * np.sum(w**2)
+    mean_square /= nfft * np.sum(w**2)  # Parseval of the zero-padded DFT
     band = (f >= f_lo) & (f <= f_hi)
     weight = (2.0 * np.pi * f[band]) ** (2 * derivative)
     return float(np.sqrt(np.sum(mean_square[band] * weight)))

@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import multiprocessing
+import os
 import time as wallclock
 import warnings
 from concurrent.futures import ProcessPoolExecutor
@@ -117,9 +118,9 @@ class StudyResult:
     timings_s: dict = field(default_factory=dict)
 
 
-def _simulate(rig_name, speed, rub, opts: StudyOptions, scheme: str, path: str):
-    """One simulation, saved to ``path``; returns the result and its warnings."""
-    from rubsim.config.loader import load_rig
+def _simulate(rig, speed, rub, opts: StudyOptions, scheme: str, path: str | None):
+    """One simulation, saved to ``path`` (not saved when None); returns the result and its
+    warnings."""
     from rubsim.simulation.options import RunOptions
     from rubsim.simulation.run import simulate
 
@@ -127,8 +128,9 @@ def _simulate(rig_name, speed, rub, opts: StudyOptions, scheme: str, path: str):
                           settle=opts.settle, contact_scheme=scheme)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(load_rig(rig_name), run_opts)
-    result.save(path)
+        result = simulate(rig, run_opts)
+    if path is not None:
+        result.save(path)
     summary = result.summary(opts.settle)
     summary["warnings"] = sorted({str(w.message) for w in caught})
     return result, summary
@@ -202,62 +204,129 @@ def _check_all(speed, scheme, rub, base, table, row, opts, linear) -> list[fnd.F
     return out
 
 
-def _study_pair(job: tuple) -> dict:
-    """Worker: the rub and no-rub runs of one (speed, scheme), judged, with their figures."""
+def baseline_file(speed_rpm: float) -> str:
+    """File name of the no-rub run of one speed in ``runs/`` (one for every contact scheme:
+    without contact the scheme changes nothing)."""
+    return f"norub_{speed_rpm:g}rpm.nc"
+
+
+class _Clock:
+    """Wall and CPU seconds of the stages of one worker job."""
+
+    def __init__(self) -> None:
+        self.wall: dict[str, float] = {}
+        self.cpu: dict[str, float] = {}
+        self._t = (wallclock.perf_counter(), wallclock.process_time())
+
+    def lap(self, stage: str) -> None:
+        t = (wallclock.perf_counter(), wallclock.process_time())
+        self.wall[stage] = self.wall.get(stage, 0.0) + t[0] - self._t[0]
+        self.cpu[stage] = self.cpu.get(stage, 0.0) + t[1] - self._t[1]
+        self._t = t
+
+
+def _study_speed(job: tuple) -> list[dict]:
+    """Worker: the no-rub run of one speed and the rub run of each of ``schemes``, each
+    rub run judged against it and drawn; one dict per (speed, scheme).
+
+    The no-rub baseline is shared by the schemes (without contact the contact scheme has
+    nothing to act on: the records are bit-identical, ``tests/study``); it is saved once, by
+    the job that holds the leading scheme (``save_baseline``).
+    """
     from rubsim.report.symptoms import symptom_table
     from rubsim.study.paper_report import draw_speed_figures
 
-    opts, speed, scheme, linear, out_dir = job
+    rig, opts, speed, schemes, save_baseline, linear, out_dir = job
     run_dir = Path(out_dir) / "runs"
-    tag = fnd.figure_file("x", speed, scheme)[2:-4]
-    t0 = wallclock.perf_counter()
-    rub, s_rub = _simulate(opts.rig, speed, True, opts, scheme, str(run_dir / f"rub_{tag}.nc"))
-    base, s_base = _simulate(opts.rig, speed, False, opts, scheme,
-                             str(run_dir / f"norub_{tag}.nc"))
-    t1 = wallclock.perf_counter()
-    table = symptom_table(rub, base, opts.settle, torsional_hz=linear["torsional_apparent_hz"])
-    row = _comparison(speed, scheme, rub, base, {s.key: s for s in table}, opts, linear)
-    found = [asdict(f) for f in _check_all(speed, scheme, rub, base, table, row, opts, linear)]
-    t2 = wallclock.perf_counter()
-    # The leading scheme gets every figure; another scheme those its findings are read on.
-    only = None if scheme == opts.contact_scheme else {n for f in found for n in f["figures"]}
-    figures = draw_speed_figures(Path(out_dir), speed, scheme, rub, base, linear, opts, only)
-    t3 = wallclock.perf_counter()
-    return {"speed": speed, "scheme": scheme, "row": row, "findings": found,
-            "summaries": {"rub": s_rub, "no_rub": s_base}, "figures": figures,
-            "timings_s": {"simulate": t1 - t0, "judge": t2 - t1, "figures": t3 - t2}}
+    clock = _Clock()
+    base, s_base = _simulate(rig, speed, False, opts, opts.contact_scheme,
+                             str(run_dir / baseline_file(speed)) if save_baseline else None)
+    clock.lap("simulate")
+    out = []
+    for scheme in schemes:
+        tag = fnd.figure_file("x", speed, scheme)[2:-4]
+        rub, s_rub = _simulate(rig, speed, True, opts, scheme, str(run_dir / f"rub_{tag}.nc"))
+        clock.lap("simulate")
+        table = symptom_table(rub, base, opts.settle,
+                              torsional_hz=linear["torsional_apparent_hz"])
+        row = _comparison(speed, scheme, rub, base, {s.key: s for s in table}, opts, linear)
+        found = [asdict(f) for f in _check_all(speed, scheme, rub, base, table, row, opts,
+                                               linear)]
+        clock.lap("judge")
+        # The leading scheme gets every figure; another scheme those its findings are read on.
+        only = None if scheme == opts.contact_scheme else {n for f in found for n in f["figures"]}
+        figures = draw_speed_figures(Path(out_dir), speed, scheme, rub, base, linear, opts, only)
+        clock.lap("figures")
+        out.append({"speed": speed, "scheme": scheme, "row": row, "findings": found,
+                    "summaries": {"rub": s_rub, "no_rub": s_base}, "figures": figures})
+    out[0]["timings_s"] = {"schemes": list(schemes), "wall": clock.wall, "cpu": clock.cpu,
+                           "pid": os.getpid()}
+    return out
 
 
-def warm_kernels(rig, opts: StudyOptions) -> float:
-    """Compile (or load from the cache) the integrator's numba kernels in this process, so
-    that forked workers start with them instead of each compiling them again; returns s."""
+def speed_jobs(speeds: tuple[float, ...], schemes: tuple[str, ...],
+               workers: int) -> list[tuple[float, tuple[str, ...], bool]]:
+    """Work units ``(speed, schemes, save_baseline)``, largest first.
+
+    One unit per speed runs its baseline once for all schemes. When the speeds do not divide
+    evenly among the workers, the speeds left over are split into one unit per scheme (each
+    runs its own copy of the baseline, only the first saves it), so that no worker idles
+    while another runs a whole speed: 3 speeds on 2 workers give units of 3, 3, 2 and 2 runs.
+    """
+    rest = len(speeds) % workers if workers > 1 and len(schemes) > 1 else 0
+    whole = [(s, schemes, True) for s in speeds[:len(speeds) - rest]]
+    split = [(s, (scheme,), k == 0) for s in speeds[len(speeds) - rest:]
+             for k, scheme in enumerate(schemes)]
+    return whole + split
+
+
+def warm_kernels(rig, opts: StudyOptions, scratch: Path) -> float:
+    """Compile (or load from the cache) the integrator's numba kernels in this process, and
+    import and initialise what every worker uses (the results writer, matplotlib's fonts and
+    mathtext parser), so that forked workers start with them instead of each compiling,
+    importing or initialising them again; returns s. ``scratch``: a folder for one tiny
+    file, removed again."""
+    import io
+
+    from rubsim.plots.figures import new_figure
     from rubsim.simulation.options import RunOptions
     from rubsim.simulation.run import simulate
 
     t0 = wallclock.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        simulate(rig, RunOptions(duration=20 * opts.dt, speed_rpm=opts.speeds_rpm[0],
-                                 dt=opts.dt, rub=rig.contact is not None, settle=0.0))
+        result = simulate(rig, RunOptions(duration=20 * opts.dt, speed_rpm=opts.speeds_rpm[0],
+                                          dt=opts.dt, rub=rig.contact is not None, settle=0.0))
+    path = scratch / ".warm-up.nc"
+    result.save(path)
+    path.unlink()
+    fig, ax = new_figure()
+    ax.semilogy([1.0, 2.0], [1e-3, 1.0], label="µm")
+    ax.set_title("½X")
+    ax.legend()
+    fig.savefig(io.BytesIO(), format="png", dpi=10)
+    import rubsim.report.symptoms  # noqa: F401  (imported once, before the fork)
+    import rubsim.study.paper_report  # noqa: F401
     return wallclock.perf_counter() - t0
 
 
-def _run_pairs(opts: StudyOptions, linear: dict, out_dir: Path, progress, while_waiting):
-    jobs = [(opts, s, scheme, linear, str(out_dir))
-            for scheme in opts.contact_schemes for s in opts.speeds_rpm]
+def _run_pairs(rig, opts: StudyOptions, linear: dict, out_dir: Path, progress, while_waiting):
+    units = speed_jobs(opts.speeds_rpm, opts.contact_schemes, opts.workers)
+    jobs = [(rig, opts, speed, schemes, save, linear, str(out_dir))
+            for speed, schemes, save in units]
     done: list[dict] = []
     if opts.workers == 1:
         extra = while_waiting()
         for k, job in enumerate(jobs, 1):
-            done.append(_study_pair(job))
+            done += _study_speed(job)
             progress(k / len(jobs))
         return done, extra
     ctx = multiprocessing.get_context("fork")
     with ProcessPoolExecutor(max_workers=min(opts.workers, len(jobs)), mp_context=ctx) as pool:
-        futures = [pool.submit(_study_pair, job) for job in jobs]
+        futures = [pool.submit(_study_speed, job) for job in jobs]
         extra = while_waiting()
         for k, fut in enumerate(futures, 1):
-            done.append(fut.result())
+            done += fut.result()
             progress(k / len(jobs))
     return done, extra
 
@@ -374,28 +443,45 @@ def run_paper_study(out_dir: str | Path, options: StudyOptions | None = None,
     -------
     StudyResult
     """
+    from threadpoolctl import threadpool_limits
+
+    # One BLAS thread per process: the study runs its own processes on every core, and
+    # OpenBLAS threads competing with them for the cores spin (the Campbell analysis took
+    # 3 s of CPU instead of 0.5 s beside two busy workers).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _paper_study(out_dir, options or StudyOptions(),
+                            progress or (lambda stage, frac: None))
+
+
+def _paper_study(out_dir, opts: StudyOptions, progress) -> StudyResult:
     from rubsim.config.loader import load_rig
     from rubsim.study.paper_report import draw_linear_figures, write_study_report
 
-    opts = options or StudyOptions()
-    progress = progress or (lambda stage, frac: None)
     t0 = wallclock.perf_counter()
     out_dir = Path(out_dir)
     (out_dir / "runs").mkdir(parents=True, exist_ok=True)
     rig = load_rig(opts.rig)
+    t_start = wallclock.perf_counter()
     progress("linear analyses", 0.0)
     linear = linear_analyses(rig, opts.speeds_rpm, opts.dt)
     t_lin = wallclock.perf_counter()
-    warm = warm_kernels(rig, opts)
+    warm = warm_kernels(rig, opts, out_dir / "runs")
     progress("simulations", 0.0)
 
     def campbell_and_figures():
+        c0 = wallclock.process_time()
         lin = campbell_analysis(rig, opts.speeds_rpm)
-        return lin, draw_linear_figures(out_dir, lin)
+        c1 = wallclock.process_time()
+        figs = draw_linear_figures(out_dir, lin)
+        lin["_cpu"] = {"campbell": c1 - c0, "figures": wallclock.process_time() - c1}
+        return lin, figs
 
-    pairs, (camp, linear_figs) = _run_pairs(opts, linear, out_dir,
+    pairs, (camp, linear_figs) = _run_pairs(rig, opts, linear, out_dir,
                                             lambda f: progress("simulations", f),
                                             campbell_and_figures)
+    order = {(s, scheme): k for k, (scheme, s) in enumerate(
+        (scheme, s) for scheme in opts.contact_schemes for s in opts.speeds_rpm)}
+    pairs.sort(key=lambda p: order[(p["speed"], p["scheme"])])
     linear.update({k: v for k, v in camp.items() if not k.startswith("_")})
     t_sim = wallclock.perf_counter()
     study = StudyResult(options=asdict(opts), linear=dict(linear))
@@ -408,10 +494,13 @@ def run_paper_study(out_dir: str | Path, options: StudyOptions | None = None,
     lead = study.schemes[opts.contact_scheme]
     study.comparison, study.findings = lead["comparison"], lead["findings"]
     progress("report", 0.0)
-    study.timings_s = {"linear": t_lin - t0, "warm_kernels": warm,
-                       "pairs_wall": t_sim - t_lin - warm,
-                       "pairs_cpu": {f"{p['speed']:g}_{p['scheme']}": p["timings_s"]
-                                     for p in pairs}}
+    study.timings_s = {
+        "setup": t_start - t0, "linear": t_lin - t_start, "warm_kernels": warm,
+        "pool_wall": t_sim - t_lin - warm,
+        "campbell_cpu": camp["_cpu"],
+        "jobs": [dict(p["timings_s"], speed_rpm=p["speed"]) for p in pairs
+                 if "timings_s" in p],
+    }
     study.wall_s = wallclock.perf_counter() - t0
     figures = {(p["speed"], p["scheme"]): p["figures"] for p in pairs}
     study.report = str(write_study_report(out_dir, study, figures, linear_figs, rig, opts))

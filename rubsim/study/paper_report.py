@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 from rubsim.atomic import write_text_atomic
-from rubsim.plots.figures import save_figure
+from rubsim.plots.figures import plain_log_labels, save_figure
 from rubsim.plots.linear import plot_bode, plot_campbell
 from rubsim.plots.settling import plot_peak_force
 from rubsim.plots.spectra import (
@@ -66,6 +66,7 @@ def draw_speed_figures(out: Path, speed: float, scheme: str, rub, base, linear: 
         fig = draw()
         for ax in fig.axes:  # minor tick labels of the log axes cost half the drawing time
             ax.minorticks_off()
+        plain_log_labels(fig)  # and mathtext labels of the decades a third of the rest
         save_figure(fig, out / name(stem))
         items.append((name(stem), caption))
 
@@ -294,10 +295,12 @@ def write_study_report(out: Path, study, figures: dict, linear_figs: Figures, ri
                        opts) -> Path:
     """Write ``report.md`` (figures already drawn) into ``out``; returns the report's path."""
     schemes = list(opts.contact_schemes)
-    n_runs = 2 * len(opts.speeds_rpm) * len(schemes)
+    n_runs = len(opts.speeds_rpm) * (1 + len(schemes))
+    shared = (" (one no-rub baseline per speed for both schemes: without contact the scheme "
+              "has nothing to act on, the records are identical)" if len(schemes) > 1 else "")
     lines = [f"# Rub study of the {md_text(rig.name)} rig (reproduction of the seed paper)", "",
-             f"{n_runs} runs: {', '.join(f'{s:g}' for s in opts.speeds_rpm)} rpm, with and "
-             f"without rub, {' and '.join(schemes)} contact; dt = {opts.dt:g} s, "
+             f"{n_runs} runs: {', '.join(f'{s:g}' for s in opts.speeds_rpm)} rpm, with "
+             f"{' and '.join(schemes)} contact and without rub{shared}; dt = {opts.dt:g} s, "
              f"{opts.duration:g} s each, motor torque balancing friction (paper eq. 23). "
              f"**Statistics window: t = {opts.settle:g} s to {opts.duration:g} s** (`--settle`)"
              f" for every RMS, spectrum, orbit and contact count; the settling check and the "

@@ -88,3 +88,15 @@ def test_band_rms_full_band_rect_is_parseval():
     """Rect window, whole band: Σ one-sided |X|² /N² = mean square (Parseval)."""
     x = np.random.default_rng(1).normal(size=N)
     assert band_rms(x, FS, 0.0, FS / 2, window="rect") == pytest.approx(np.std(x), rel=1e-12)
+
+
+def test_band_rms_of_a_prime_length_record_stays_parseval_exact():
+    """A prime-length record (7001 samples) is zero-padded to a fast FFT length: the whole
+    band is still the mean square (the scaling uses the padded length), and a band around
+    one of two sines still gives its A/√2 (closed form)."""
+    n = 7001
+    t = np.arange(n) / FS
+    x = np.random.default_rng(2).normal(size=n)
+    assert band_rms(x, FS, 0.0, FS / 2, window="rect") == pytest.approx(np.std(x), rel=1e-12)
+    y = 2.0 * np.sin(2 * np.pi * 61.3 * t) + 5.0 * np.sin(2 * np.pi * 300.0 * t)
+    assert band_rms(y, FS, 40.0, 100.0) == pytest.approx(2.0 / np.sqrt(2.0), rel=2e-3)

@@ -32,6 +32,10 @@ def test_short_study_writes_report_tables_and_figures(tmp_path):
         for tail in ("", "_explicit"):
             assert (tmp_path / f"peak_force_{speed}rpm{tail}.png").is_file()
             assert (tmp_path / "runs" / f"rub_{speed}rpm{tail}.nc").is_file()
+    # one no-rub baseline per speed, shared by the schemes
+    assert sorted(p.name for p in (tmp_path / "runs").glob("norub_*.nc")) == [
+        "norub_1090rpm.nc", "norub_700rpm.nc"]
+    assert "one no-rub baseline per speed for both schemes" in report
     # the explicit contact draws exactly the figures its findings are read on
     named = {n for f in study.schemes["explicit"]["findings"] for n in f["figures"]}
     assert {p.name for p in tmp_path.glob("*_explicit.png")} == named
