@@ -569,11 +569,29 @@ def _check_comparable(result: SimulationResult, baseline: SimulationResult) -> N
         )
 
 
+def measure_values(
+    result: SimulationResult, settle: float | None = None, torsional_hz: Sequence[float] = ()
+) -> dict[str, float]:
+    """Every measure of :func:`symptom_table` of one run, by key (``name_probe``).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run (typically a no-rub baseline).
+    settle : float, optional
+        Seconds skipped at the start, s (as in :func:`symptom_table`).
+    torsional_hz : sequence of float, optional
+        Torsional natural frequencies, Hz (as in :func:`symptom_table`).
+    """
+    return {m.key: m.value for m in _measures(result, settle, torsional_hz)}
+
+
 def symptom_table(
     result: SimulationResult,
     baseline: SimulationResult | None = None,
     settle: float | None = None,
     torsional_hz: Sequence[float] = (),
+    baseline_values: dict[str, float] | None = None,
 ) -> list[Symptom]:
     """Rub symptoms of a run, judged against a no-rub baseline when one is given.
 
@@ -590,6 +608,9 @@ def symptom_table(
         Torsional natural frequencies, Hz, to test at the contact station (give the
         Newmark-apparent ones for a simulated run): a mode is excited when it stands
         ``MODE_EXCITED_FACTOR`` above the spectrum between the running-speed harmonics.
+    baseline_values : dict, optional
+        :func:`measure_values` of ``baseline`` with the same ``settle`` and
+        ``torsional_hz``, when already measured (several runs judged against one baseline).
 
     Returns
     -------
@@ -604,11 +625,9 @@ def symptom_table(
     touches = any(m.name == "contact_fraction" and m.value > 0.0 for m in measures)
     if not touches:
         measures = [m for m in measures if m.rule not in ("contact", "bouncing")]
-    base = (
-        None
-        if baseline is None
-        else {m.key: m.value for m in _measures(baseline, settle, torsional_hz)}
-    )
+    base = baseline_values
+    if base is None and baseline is not None:
+        base = measure_values(baseline, settle, torsional_hz)
     table = []
     for m in measures:
         value = None if base is None else base.get(m.key)

@@ -233,7 +233,7 @@ def _study_speed(job: tuple) -> list[dict]:
     nothing to act on: the records are bit-identical, ``tests/study``); it is saved once, by
     the job that holds the leading scheme (``save_baseline``).
     """
-    from rubsim.report.symptoms import symptom_table
+    from rubsim.report.symptoms import measure_values, symptom_table
     from rubsim.study.paper_report import draw_speed_figures
 
     rig, opts, speed, schemes, save_baseline, linear, out_dir = job
@@ -242,13 +242,16 @@ def _study_speed(job: tuple) -> list[dict]:
     base, s_base = _simulate(rig, speed, False, opts, opts.contact_scheme,
                              str(run_dir / baseline_file(speed)) if save_baseline else None)
     clock.lap("simulate")
+    tors = linear["torsional_apparent_hz"]
+    base_values = measure_values(base, opts.settle, tors)  # once for every scheme
+    clock.lap("judge")
     out = []
     for scheme in schemes:
         tag = fnd.figure_file("x", speed, scheme)[2:-4]
         rub, s_rub = _simulate(rig, speed, True, opts, scheme, str(run_dir / f"rub_{tag}.nc"))
         clock.lap("simulate")
-        table = symptom_table(rub, base, opts.settle,
-                              torsional_hz=linear["torsional_apparent_hz"])
+        table = symptom_table(rub, base, opts.settle, torsional_hz=tors,
+                              baseline_values=base_values)
         row = _comparison(speed, scheme, rub, base, {s.key: s for s in table}, opts, linear)
         found = [asdict(f) for f in _check_all(speed, scheme, rub, base, table, row, opts,
                                                linear)]

@@ -49,3 +49,14 @@ def test_speed_jobs_share_baselines_and_balance_two_workers():
     assert speed_jobs((700.0, 1090.0), ("implicit", "explicit"), 2) == [
         (700.0, ("implicit", "explicit"), True), (1090.0, ("implicit", "explicit"), True)]
     assert len(speed_jobs((700.0, 1090.0, 1500.0), ("implicit",), 2)) == 3
+
+
+def test_baseline_measured_once_judges_as_measured_each_time():
+    """The study measures a baseline once for both schemes: the symptom table with those
+    values is the table measured afresh (and a wrong baseline's values change it)."""
+    from rubsim.report.symptoms import measure_values, symptom_table
+
+    rub, base = _run(True, "implicit"), _run(False, "implicit")
+    table = lambda **kw: [repr(s) for s in symptom_table(rub, base, 0.1, **kw)]  # NaN-safe
+    assert table(baseline_values=measure_values(base, 0.1)) == table()
+    assert table(baseline_values=measure_values(rub, 0.1)) != table()
