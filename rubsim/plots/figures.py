@@ -193,7 +193,13 @@ def power_of_ten_label(value: float, pos: int | None = None) -> str:
 
 
 def plain_log_labels(fig: Figure) -> None:
-    """Label every log axis of ``fig`` with :func:`power_of_ten_label` (no mathtext)."""
+    """Label every log axis of ``fig`` with :func:`power_of_ten_label` (no mathtext).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A drawn figure, before it is saved.
+    """
     from matplotlib.ticker import FuncFormatter
 
     for ax in fig.axes:
