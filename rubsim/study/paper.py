@@ -4,9 +4,12 @@
 1500 rpm (dt = 1e-4 s, 10 s, average-acceleration Newmark, mu = 0.3) with rubsim's implicit
 contact and, beside it, the paper's explicit one; compares what the paper publishes with
 rubsim's numbers (paper / rubsim / ratio) and checks each qualitative finding with the
-detectors of :mod:`rubsim.report.symptoms`. The numba kernels are compiled (or loaded from
-the cache) once in the parent; each (speed, scheme) pair then runs, is judged and draws its
-figures in a worker process.
+detectors of :mod:`rubsim.report.symptoms`. Each speed has one no-rub baseline for both
+schemes (without contact the scheme changes nothing). The numba kernels are compiled (or
+loaded from the cache), the results writer and matplotlib initialised, once in the parent,
+with one BLAS thread per process; forked workers then run the speeds (:func:`speed_jobs`):
+the baseline, each scheme's rub run, judged and drawn, while the parent computes the
+Campbell diagram and the Bode plot.
 """
 
 from __future__ import annotations
@@ -59,7 +62,7 @@ class StudyOptions:
         Seconds skipped by every statistic, spectrum and orbit (the statistics window is
         ``settle`` to the end of the run); the settling check alone reads the whole run.
     workers : int
-        Processes that run, judge and draw the (speed, scheme) pairs in parallel.
+        Processes that run, judge and draw the speeds in parallel (:func:`speed_jobs`).
     contact_schemes : tuple of str
         Contact schemes run, the first one leading the report: rubsim's ``"implicit"``
         contact and the paper's ``"explicit"`` one (force from the start of the step).
