@@ -62,7 +62,8 @@ def show(out: dict, label: str) -> None:
           f"{out['load_after']:.1f})")
     print(f"  before the study {out['outside_study_s']:.1f} s, linear {out['linear_s']:.1f} s, "
           f"kernel warm-up {out['warm_kernels_s']:.1f} s, pool {out['pool_wall_s']:.1f} s "
-          f"({out['jobs']} jobs; worker CPU "
+          f"({out['jobs']} jobs, {sum(out['worker_cpu_s'].values()) / out['pool_wall_s']:.2f} "
+          f"worker CPU-seconds per second of the pool; worker CPU "
           + ", ".join(f"{k} {v:.1f} s" for k, v in out["worker_cpu_s"].items())
           + f"; Campbell and linear figures {out['campbell_cpu_s']:.1f} s CPU in the parent)")
 
