@@ -18,6 +18,7 @@ from rubsim.config import schema as s
 from rubsim.config.bearing_types import BEARING_TYPES
 from rubsim.elements.bearing_models import ConstantBearing
 from rubsim.elements.disk import disk_inertia_from_geometry
+from rubsim.errors import InputError
 from rubsim.model.components import (
     Coupling,
     Disk,
@@ -38,7 +39,7 @@ MAX_RIG_FILE_BYTES = 4 * 1024 * 1024
 _UNION_TAGS = {"beam", "coupling", *BEARING_TYPES}
 
 
-class RigFileError(ValueError):
+class RigFileError(InputError):
     """A rig file that cannot be used; the message names the field and the reason."""
 
 
@@ -168,7 +169,7 @@ def rig_from_data(data: dict, where: str = "rig file") -> Rig:
     spec = parse_rig(data, where)
     try:
         return build_rig(spec)
-    except ValueError as err:
+    except InputError as err:  # a rule between fields; any other error is a bug
         raise RigFileError(f"{where}: {err}") from None
 
 
@@ -215,7 +216,7 @@ def _disk(d: s.DiskSection, labels: dict[str, int], spec: s.RigFile) -> Disk | T
         rho = next(m.rho for m in spec.materials if m.name == d.material)
     m, Id, Ip = disk_inertia_from_geometry(d.outer_diameter, d.inner_diameter, d.thickness, rho)
     if not lim.MASS.lo <= m <= lim.MASS.hi:
-        raise ValueError(f"its geometry gives a mass of {lim.fmt(m)} kg, outside {lim.MASS.allowed}")
+        raise InputError(f"its geometry gives a mass of {lim.fmt(m)} kg, outside {lim.MASS.allowed}")
     return Disk(node, m, Id, Ip)
 
 
@@ -231,18 +232,19 @@ def _housing(h: s.HousingSection, seal_radius: float) -> Housing:
 
 
 def _field(where: str, build, *args):
-    """Call ``build(*args)``; a ValueError it raises is prefixed with the rig-file field."""
+    """Call ``build(*args)``; a ValueError it raises (a constructor's check of its
+    parameters) is an InputError prefixed with the rig-file field."""
     try:
         return build(*args)
     except ValueError as err:
-        raise ValueError(f"{where}: {err}") from None
+        raise InputError(f"{where}: {err}") from None
 
 
 def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
     if c.rotor_diameter is None:
         diameters = [e.outer_diameter for e in rig.elements if e.node in (node, node - 1)]
         if not diameters:
-            raise ValueError(
+            raise InputError(
                 f"contact.node: node {node + 1} has no shaft element (only a coupling); "
                 "give contact.rotor_diameter"
             )
@@ -250,11 +252,14 @@ def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
     else:
         radius, what = c.rotor_diameter / 2, "rotor radius (rotor_diameter / 2)"
     if abs(c.clearance) >= radius:
-        raise ValueError(
-            f"contact.clearance: {lim.fmt(c.clearance)} m is larger than the {what} "
-            f"({lim.fmt(radius * 1e3)} mm); bare numbers are SI metres: write "
-            f"\"{lim.fmt(c.clearance)} um\"?"
-        )
+        given = f"{lim.fmt(c.clearance)} m ({lim.fmt(c.clearance * 1e3)} mm)"
+        what_is = (f"is an interference (a clearance <= 0 is a preload) deeper than the {what}"
+                   if c.clearance < 0 else f"is larger than the {what}")
+        hint = ""
+        if c._clearance_bare and abs(c.clearance) * 1e-6 < radius:
+            hint = f"; bare numbers are SI metres: write \"{lim.fmt(c.clearance)} um\"?"
+        raise InputError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
+                         + hint)
     if c.clearance <= 0:
         what = (
             f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "
@@ -291,7 +296,7 @@ def _check_torsion_nodes(spec: s.RigFile, elements: list[ShaftElement], labels: 
     for node, i in torsion.items():
         where = f"disks.{i + 1}"
         if node in on_shaft:
-            raise ValueError(
+            raise InputError(
                 f"{where}: a kind = \"torsion\" inertia holds its node's lateral DOF, so it "
                 f"belongs on a node joined only by couplings; node {node + 1} is on the shaft"
             )
@@ -304,7 +309,7 @@ def _check_torsion_nodes(spec: s.RigFile, elements: list[ShaftElement], labels: 
         if spec.contact is not None and _node(spec.contact.node, labels) == node:
             others.append("contact")
         if others:
-            raise ValueError(
+            raise InputError(
                 f"{where}: node {node + 1} carries a torsion-only inertia (its lateral DOF are "
                 f"held), so {', '.join(others)} cannot act there"
             )
@@ -316,7 +321,7 @@ def _check_torsional_inertia(elements: list, disks: tuple, inertias: tuple) -> N
     if any(e.material.rho > 0 for e in elements):
         return
     if sum(d.Ip for d in disks) + sum(t.Ip for t in inertias) < lim.MIN_DOF_INERTIA:
-        raise ValueError(
+        raise InputError(
             "disks: the shaft is massless and no disk has a polar inertia Ip, so the rotor's "
             "torsion has no mass (a free rotation with neither inertia nor stiffness); give "
             f"a disk Ip of at least {lim.fmt(lim.MIN_DOF_INERTIA)} kg m^2 (a point mass is "
@@ -336,14 +341,14 @@ def _check_massive_nodes(
         held = [t for t in inertias if t.node == node]
         if held:
             if sum(t.Ip for t in held) < lim.MIN_DOF_INERTIA:
-                raise ValueError(
+                raise InputError(
                     f"disks: the torsion-only inertia on node {node + 1} needs Ip of at least "
                     f"{lim.fmt(lim.MIN_DOF_INERTIA)} kg m^2 (else its DOF has no mass)"
                 )
             continue
         here = [(i, d) for i, d in enumerate(disks) if d.node == node]
         if not here:
-            raise ValueError(
+            raise InputError(
                 f"shaft: node {node + 1} is joined only by couplings and carries no disk, so "
                 "its DOF would have no mass; put a disk (e.g. the motor's inertia) there"
             )
@@ -351,7 +356,7 @@ def _check_massive_nodes(
                             ("Ip", lim.MIN_DOF_INERTIA)):
             if sum(getattr(d, what) for _, d in here) < least:
                 i = here[0][0]
-                raise ValueError(
+                raise InputError(
                     f"disks.{i + 1}.{what}: node {node + 1} is joined only by couplings, so its "
                     f"disk must give it a positive {what}, at least {lim.fmt(least)} (else that "
                     "DOF has no mass)"
@@ -369,7 +374,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     labels = {k: v - 1 for k, v in spec.labels.items()}
     elements, couplings, z = _shaft(spec)
     if z[-1] > lim.LENGTH.hi:
-        raise ValueError(
+        raise InputError(
             f"shaft: the sections add up to {lim.fmt(z[-1])} m, longer than "
             f"{lim.fmt(lim.LENGTH.hi)} m"
         )
@@ -385,7 +390,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     nodes = [_node(b.node, labels) for b in spec.bearings]
     for i, n in enumerate(nodes):
         if n in nodes[:i]:
-            raise ValueError(
+            raise InputError(
                 f"bearings.{i + 1}.node: on the same node as bearings.{nodes.index(n) + 1}"
             )
     rigid = tuple(
@@ -407,7 +412,7 @@ def build_rig(spec: s.RigFile) -> Rig:
         notes=dict(spec.notes),
     )
     if len(nodes) < 2:
-        raise ValueError(
+        raise InputError(
             f"bearings: {len(nodes)} given; the rotor needs at least two bearings to stand on"
         )
     wanted = [BEARING_TYPES[b.type].static_load(b) for b in spec.bearings]
@@ -416,7 +421,7 @@ def build_rig(spec: s.RigFile) -> Rig:
     for i, (n, b) in enumerate(zip(nodes, spec.bearings)):
         load = loads[i] if wanted[i] == "auto" else wanted[i]
         if wanted[i] is not None and not load > 0:
-            raise ValueError(
+            raise InputError(
                 f"bearings.{i + 1}.load: the static load from the weight is {load:.1f} N, not "
                 "positive (the rotor lifts off this bearing, or gravity is 0); give load "
                 "explicitly"

@@ -1,35 +1,36 @@
 """Where a run's records go, chunk by chunk: memory (short runs) or a NetCDF4 file (streamed).
 
-Files are NetCDF4/HDF5 written through h5netcdf: every recorded variable is chunked along an
-unlimited time dimension and compressed (shuffle + zlib level 4).
+Files are NetCDF4/HDF5 written with h5netcdf, without xarray (:mod:`rubsim.simulation.netcdf`):
+every recorded variable is chunked along an unlimited time dimension and compressed (shuffle +
+zlib level 4).
 
 A streamed run never holds more than one chunk of steps in memory and never half-writes the
 target. Each chunk of steps becomes one complete segment file, ``NAME.partial/000042.nc``
 (written under a temporary name and renamed), holding that chunk's records and the state it
-ends in (``complete = 0``). The first segment of each length is written through xarray; the
-next ones of that length are copies of it with the records, final state and attributes
-replaced through h5py (same layout, no per-variable metadata work). When the run ends the
-segments are joined with h5py into a temporary file beside the target that is flushed to disk
-and renamed over it; the segments are then removed. A run killed midway, even by SIGKILL, leaves ``NAME.partial/`` with every
-finished segment readable: :meth:`SimulationResult.load` reads the folder as one run, and
-``--continue-from`` it carries on from its last segment.
+ends in (``complete = 0``). The first segment of each length is written whole; the next ones
+of that length are copies of it with the records, final state and attributes replaced through
+h5py (same layout, no per-variable metadata work). When the run ends the segments are joined
+with h5py into a temporary file beside the target, its disk space reserved first, that is
+flushed to disk and renamed over it; the segments are then removed. A run killed midway, even
+by SIGKILL, leaves ``NAME.partial/`` with every finished segment readable:
+:meth:`SimulationResult.load` reads the folder as one run, and ``--continue-from`` it carries
+on from its last segment; so does a run whose join failed (:class:`RecordsKept`).
 """
 
 from __future__ import annotations
 
 import errno
 import os
+import re
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from rubsim.simulation.netcdf import TIME_CHUNK, FileRecords, RunRecords, netcdf4_bytes
 from rubsim.simulation.records import FILE_DTYPES, RecordPlan
 
-#: zlib level of the results files (4: about as small as 9, several times faster).
-COMPRESSION_LEVEL = 4
-#: Records per HDF5 chunk along time when a whole dataset is saved at once.
-TIME_CHUNK = 16_384
 #: Segment files in a partial folder.
 SEGMENT_GLOB = "[0-9][0-9][0-9][0-9][0-9][0-9].nc"
 
@@ -59,49 +60,41 @@ def partial_path(target: str | Path) -> Path:
     return target.with_name(f"{target.stem}.partial")
 
 
-def _encoding(ds, time_chunk: int = TIME_CHUNK) -> dict:
-    enc = {}
-    for name, var in ds.variables.items():
-        e = {}
-        if name in FILE_DTYPES:
-            e["dtype"] = FILE_DTYPES[name]
-        if "time" in var.dims:  # one channel per chunk: reading one probe reads only it
-            chunks = tuple(min(time_chunk, max(1, s)) if d == "time" else 1
-                           for d, s in zip(var.dims, var.shape))
-            e.update(zlib=True, complevel=COMPRESSION_LEVEL, shuffle=True, chunksizes=chunks)
-        if e:
-            enc[name] = e
-    return enc
-
-
-def write_netcdf4(ds, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
-    """Write a whole dataset as a compressed NetCDF4 file (time unlimited).
+def write_netcdf4(data, path: str | Path, time_chunk: int = TIME_CHUNK) -> None:
+    """Write a run's records (:class:`RunRecords` or an ``xarray.Dataset``) as a compressed
+    NetCDF4 file (time unlimited; displacements stored as float32, see ``FILE_DTYPES``).
 
     The file is built in memory and then written with plain file I/O: a write that fails
     (a full disk) raises OSError, whereas HDF5 failing to write its own file can crash the
-    process when its objects are freed (segmentation fault, h5py 3.16).
+    process when its objects are freed (segmentation fault, h5py 3.16). A dataset holding
+    variables that are neither numbers nor text (dates) is written through xarray.
     """
-    data = ds.to_netcdf(None, engine="h5netcdf", unlimited_dims=["time"],
-                        encoding=_encoding(ds, time_chunk))
+    if isinstance(data, RunRecords):
+        payload = netcdf4_bytes(data, time_chunk, FILE_DTYPES)
+    else:
+        try:
+            payload = netcdf4_bytes(RunRecords.from_dataset(data), time_chunk, FILE_DTYPES)
+        except TypeError:
+            payload = data.to_netcdf(None, engine="h5netcdf", unlimited_dims=["time"])
     with open(path, "wb") as f:
-        f.write(data)
+        f.write(payload)
 
 
-def _dataset(plan: RecordPlan, records: dict[str, np.ndarray], final: dict, attrs: dict):
-    import xarray as xr
-
+def run_records(plan: RecordPlan, records: dict[str, np.ndarray], final: dict,
+                attrs: dict) -> RunRecords:
+    """One chunk's (or a whole run's) records, the state it ends in and the file attributes
+    as :class:`RunRecords`."""
+    coords = {"time": (("time",), records["time"], {"units": "s"})}
+    for name, value in plan.coords().items():
+        dims, data = value if isinstance(value, tuple) else (name, value)
+        coords[name] = ((dims,) if isinstance(dims, str) else dims, np.asarray(data), {})
     variables = {name: (dims, records[name], plan.attrs_of(name))
                  for name, dims in plan.variables().items()}
-    coords = {"time": ("time", records["time"], {"units": "s"}), **plan.coords()}
-    ds = xr.Dataset(variables, coords=coords)
-    for name, (dims, data, a) in final.items():
-        ds[name] = (dims, data, a)
-    ds.attrs.update(attrs)
-    return ds
+    return RunRecords({**variables, **final, **coords}, coords, attrs)
 
 
 class MemorySink:
-    """Keeps every chunk in memory and builds one ``xarray.Dataset`` at the end."""
+    """Keeps every chunk in memory and joins them into one :class:`RunRecords` at the end."""
 
     def __init__(self, plan: RecordPlan):
         self.plan = plan
@@ -111,15 +104,15 @@ class MemorySink:
         """Add one chunk's records (the final state is only needed at the end)."""
         self._parts.append(records)
 
-    def finish(self, final: dict, attrs: dict):
-        """The whole run as an ``xarray.Dataset``."""
+    def finish(self, final: dict, attrs: dict) -> RunRecords:
+        """The whole run as :class:`RunRecords` (no xarray needed)."""
         if len(self._parts) == 1:
             joined = self._parts[0]
         else:
             joined = {k: np.concatenate([p[k] for p in self._parts], axis=-1)
                       for k in self._parts[0]}
         self._parts = []
-        return _dataset(self.plan, joined, final, attrs)
+        return run_records(self.plan, joined, final, attrs)
 
 
 class FileSink:
@@ -154,7 +147,7 @@ class FileSink:
         template = self._templates.get(records["time"].size)
         try:
             if template is None or not _rewrite_segment(template, tmp, records, final, attrs):
-                write_netcdf4(_dataset(self.plan, records, final, attrs), tmp, self.time_chunk)
+                write_netcdf4(run_records(self.plan, records, final, attrs), tmp, self.time_chunk)
                 template = None
             os.replace(tmp, path)
         except OSError as err:  # a full disk: no half-written segment; say where the rest is
@@ -166,22 +159,34 @@ class FileSink:
             self._templates[records["time"].size] = path
         self.segments.append(path)
 
-    def finish(self, final: dict, attrs: dict) -> Path:
+    def finish(self, final: dict, attrs: dict) -> FileRecords:
         """Join the segments into the target (written whole or not at all); remove them.
+
+        Returns
+        -------
+        FileRecords
+            The target, read lazily.
 
         Raises
         ------
-        OSError
-            The target could not be written; the segments are kept and the message says
-            where.
+        RecordsKept
+            The target could not be written (an OSError); the segments are kept, the message
+            and ``RecordsKept.folder`` say where.
         """
+        ignored = sys.unraisablehook  # h5py reports failed HDF5 writes again as it frees
+        sys.unraisablehook = lambda unraisable: None  # its objects: the error below says it
         try:
             self._join(final, attrs)
-        except OSError as err:  # the records stay readable in the segments
-            raise OSError(err.errno, f"{err.strerror or err}; the run's records are kept in "
-                          f"{self.folder}") from None
+        except (OSError, RuntimeError) as err:  # h5py raises RuntimeError for failed writes
+            code, reason = _system_error(err)
+            kept = RecordsKept(code, f"{reason}; the run's records are kept in {self.folder}",
+                               os.fspath(self.target))
+            kept.folder = self.folder
+            raise kept from None
+        finally:
+            sys.unraisablehook = ignored
         shutil.rmtree(self.folder, ignore_errors=True)
-        return self.target
+        return FileRecords(self.target)
 
     def _join(self, final: dict, attrs: dict) -> None:
         import h5netcdf
@@ -189,15 +194,16 @@ class FileSink:
         from rubsim.atomic import atomic_path
 
         # HDF5 that runs out of disk in the middle of the join can crash the process
-        # (segfault): refuse first, while the segments are intact (a disk filled by others
-        # during the join itself is not covered)
-        need = int(JOIN_SPACE_FACTOR * sum(s.stat().st_size for s in self.segments))
+        # (segfault): refuse first, while the segments are intact, then reserve the space
+        # so that a disk filled by others during the join cannot fail HDF5's writes
+        need = int(JOIN_SPACE_FACTOR * sum(s.stat().st_size for s in self.segments)) + 2**20
         free = shutil.disk_usage(self.target.parent).free
         if free < need:
             raise OSError(errno.ENOSPC, f"No space left on device to join the records "
                           f"({need / 1e6:.3g} MB needed, {free / 1e6:.3g} MB free)",
                           os.fspath(self.target))
         with atomic_path(self.target) as tmp:
+            reserve_space(tmp, need)
             join_segments(self.segments, tmp)
             with h5netcdf.File(tmp, "a") as f:
                 for name, (_dims, data, _a) in final.items():
@@ -209,6 +215,58 @@ class FileSink:
                 os.fsync(fd)
             finally:
                 os.close(fd)
+
+
+def _system_error(err: Exception) -> tuple[int, str]:
+    """errno and reason of an OSError, or of HDF5's failed write inside an h5py error."""
+    if isinstance(err, OSError) and err.strerror:
+        return err.errno or errno.EIO, err.strerror
+    text = " ".join(str(err).split())
+    found = re.search(r"errno = (\d+), error message = '([^']*)'", text)
+    if found:
+        return int(found.group(1)), found.group(2)
+    return errno.EIO, text[:200]
+
+
+class RecordsKept(OSError):
+    """A finished streamed run whose target could not be written; ``folder`` holds its
+    records (the segments, readable as one run and continued from)."""
+
+    folder: Path
+
+
+def reserve_space(path: Path, size: int) -> None:
+    """Allocate ``size`` bytes of disk to the (empty) file ``path`` before HDF5 writes it.
+
+    A full disk then fails here, with an OSError, instead of inside HDF5 (which can crash
+    the process). Where the file system cannot preallocate, zeros are written instead.
+    (A copy-on-write file system may still need new blocks when HDF5 overwrites them.)
+    """
+    fd = os.open(path, os.O_RDWR)
+    try:
+        try:
+            os.posix_fallocate(fd, 0, size)
+            return
+        except AttributeError:  # no posix_fallocate on this system
+            pass
+        except OSError as err:
+            if err.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS):
+                raise
+        block = bytes(1 << 20)
+        for start in range(0, size, len(block)):
+            os.write(fd, block[: min(len(block), size - start)])
+    except OSError as err:
+        err.filename = os.fspath(path)
+        raise
+    finally:
+        os.close(fd)
+
+
+def _copy_into(source: Path, target: Path) -> None:
+    """Copy a file's bytes into the start of ``target`` (an existing one keeps its reserved
+    space)."""
+    with open(source, "rb") as src, open(target, "r+b" if target.exists() else "wb") as dst:
+        shutil.copyfileobj(src, dst, 1 << 20)
 
 
 def segment_files(folder: str | Path) -> list[Path]:
@@ -265,7 +323,7 @@ def join_segments(segments: list[Path], out: str | Path) -> None:
     """
     import h5py
 
-    shutil.copyfile(segments[0], out)
+    _copy_into(segments[0], Path(out))  # HDF5 cuts the file to its own end when it closes it
     if len(segments) == 1:
         return
     with h5py.File(out, "r+") as f:
