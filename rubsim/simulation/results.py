@@ -211,6 +211,19 @@ class SimulationResult:
         return json.loads(self.attrs.get("counters", "{}"))
 
     @property
+    def status(self) -> int | None:
+        """The run's scipy-style status: 0 finished, 1 finished with Newton solves that did
+        not converge (:mod:`rubsim.integrate.diagnostics`); None in files of earlier
+        versions."""
+        value = self.counters.get("status")
+        return None if value is None else int(value)
+
+    @property
+    def message(self) -> str:
+        """What :attr:`status` means for this run ("" in files of earlier versions)."""
+        return str(self.counters.get("message", ""))
+
+    @property
     def all_stations(self) -> list[str]:
         """Every labelled station recorded (several labels may name one node)."""
         if self._records is not None:
@@ -255,6 +268,11 @@ class SimulationResult:
     def summary(self, settle: float) -> dict:
         """The headline numbers of the run, in the field's units (µm, µrad, rpm, N).
 
+        Besides the statistics after ``settle``, it holds the run's ``status`` and
+        ``message`` and the integrator's ``counters`` over the whole run (Newton iterations
+        and failures, the most iterations in a step, factorisations, assemblies, contact
+        events, speed bins used).
+
         Parameters
         ----------
         settle : float
@@ -276,6 +294,10 @@ class SimulationResult:
             "wall_s": counters.get("wall_s"),
             "dof": counters.get("dof"),
             "settle_s": settle,
+            "status": counters.get("status"),
+            "message": counters.get("message"),
+            "counters": {k: v for k, v in counters.items()
+                         if k not in ("wall_s", "dof", "status", "message")},
         }
         if self._has("in_contact"):
             events, touching, n, last = 0, 0, 0, None
