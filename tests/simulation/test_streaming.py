@@ -113,7 +113,12 @@ def test_summary_in_blocks_equals_summary_at_once(rig, monkeypatch):
     monkeypatch.setattr(results, "_BLOCK", 97)
     blocks = res.summary(0.05)
     assert blocks["contact_events"] == whole["contact_events"] > 0
-    assert _flat(blocks) == pytest.approx(_flat(whole), rel=1e-9)
+    flat_blocks, flat_whole = _flat(blocks), _flat(whole)
+    assert flat_blocks.keys() == flat_whole.keys()
+    words = {k for k, v in flat_whole.items() if isinstance(v, str)}
+    assert {k: flat_blocks[k] for k in words} == {k: flat_whole[k] for k in words}
+    numbers = {k: v for k, v in flat_whole.items() if k not in words}
+    assert {k: flat_blocks[k] for k in numbers} == pytest.approx(numbers, rel=1e-9)
 
 
 def _flat(d: dict, prefix: str = "") -> dict:
