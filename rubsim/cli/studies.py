@@ -1,0 +1,233 @@
+"""Commands over runs: ``report`` (symptoms of a run), ``paper`` (the seed paper's study), ``sweep``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from rubsim.cli.app import (
+    JsonOpt,
+    RigArg,
+    _console,
+    app,
+)
+from rubsim.cli_common import (
+    NUMBER,
+    WHOLE_NUMBER,
+    UsageError,
+    clean_errors,
+    path_value,
+    print_json,
+)
+from rubsim.errors import InputError
+
+
+@app.command()
+@clean_errors
+def report(
+    run: Annotated[Path, typer.Argument(help="Results file of a simulation (.nc).")],
+    baseline: Annotated[
+        Path | None, typer.Option("--baseline", parser=path_value, help="Results file of the same run without rub.")
+    ] = None,
+    out: Annotated[
+        Path, typer.Option("--out", parser=path_value, help="Report folder (new, or a previous report: replaced).")
+    ] = Path("rubsim-report"),
+    settle: Annotated[
+        float | None,
+        typer.Option("--settle", parser=NUMBER, help="Seconds skipped (default: the run's)."),
+    ] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Symptom report of a run (compared with its baseline): Markdown, PNG figures, JSON."""
+    from rubsim.atomic import check_output_dir
+    from rubsim.report.writer import report_json, write_report
+    from rubsim.simulation.options import check_settle
+    from rubsim.simulation.results import SimulationResult
+
+    target = check_output_dir(out, "--out").resolve()
+    for given in (run, baseline):
+        if given is not None and target in Path(given).resolve().parents:
+            raise UsageError(f"{given} is inside --out {str(out)!r}, which is replaced as a "
+                             "whole; give another --out")
+    result = SimulationResult.load(run)
+    base = SimulationResult.load(baseline) if baseline is not None else None
+    if settle is not None:
+        for r in (result, base) if base is not None else (result,):
+            t = r.time
+            try:
+                check_settle(settle, float(t[-1] - t[0]))
+            except InputError as err:
+                raise UsageError(f"--{err}") from None  # "settle: ..." names --settle
+    path = write_report(result, baseline=base, out_dir=out, settle=settle)
+    if json_out:
+        print_json(report_json(result, baseline=base, settle=settle))
+    else:
+        _console().print(f"report written to {path}")
+
+
+@app.command()
+@clean_errors
+def paper(
+    out: Annotated[
+        Path,
+        typer.Option("--out", parser=path_value,
+                     help="Report folder (new, or a previous report: replaced)."),
+    ] = Path("rubsim-results"),
+    rig: Annotated[str, typer.Option("--rig", help="Rig to study.")] = "modarot",
+    duration: Annotated[
+        float, typer.Option("--duration", parser=NUMBER, help="Seconds per run.")
+    ] = 10.0,
+    dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
+    settle: Annotated[
+        float,
+        typer.Option("--settle", parser=NUMBER,
+                     help="Start of the statistics window, s (to the end of each run)."),
+    ] = 3.0,
+    workers: Annotated[
+        int, typer.Option("--workers", parser=WHOLE_NUMBER, help="Parallel simulations.")
+    ] = 2,
+    contact: Annotated[
+        str,
+        typer.Option(
+            "--contact",
+            help="both (rubsim's implicit contact leading, the paper's explicit beside it), "
+            "implicit or explicit.",
+        ),
+    ] = "both",
+    json_out: JsonOpt = False,
+) -> None:
+    """Reproduce the seed paper's study: modal and Bode analyses, rub / no-rub runs, a report."""
+    from rubsim.atomic import atomic_dir, check_output_dir
+    from rubsim.simulation.options import check_settle
+    from rubsim.study.paper import SCHEMES, StudyOptions, run_paper_study
+
+    if contact not in ("both", *SCHEMES):
+        raise UsageError(f"--contact must be both, implicit or explicit, got {contact!r}")
+    schemes = SCHEMES if contact == "both" else (contact,)
+    try:
+        check_settle(settle, duration)
+    except InputError as err:
+        raise UsageError(f"--{err}") from None  # "settle: ..." names --settle
+    if workers < 1:
+        raise UsageError(f"--workers {workers}: give 1 or more")
+    try:
+        opts = StudyOptions(rig=rig, duration=duration, dt=dt, settle=settle, workers=workers,
+                            contact_schemes=schemes)
+    except InputError as err:  # StudyOptions validates the values: each message names one
+        field, sep, rest = str(err).partition(": ")
+        raise UsageError(f"--{field.replace('_', '-')}: {rest}" if sep and " " not in field
+                         else str(err)) from None
+    target = check_output_dir(out, "--out")
+    console = _console()
+    if not json_out:
+        console.print(
+            f"rubsim paper: rig {rig}, 3 speeds x (rub, no rub) x {', '.join(schemes)} contact, "
+            f"{duration:g} s each, statistics from {settle:g} s"
+        )
+    stage_seen = set()
+
+    def progress(stage: str, fraction: float) -> None:
+        if not json_out and stage not in stage_seen:
+            stage_seen.add(stage)
+            console.print(f"  {stage} ...")
+
+    with atomic_dir(target) as staging:  # built beside the target, swapped in when complete
+        study = run_paper_study(staging, opts, progress=progress)
+        study.report = str(out / Path(study.report).relative_to(staging))
+        _retarget(staging, out)
+    if json_out:
+        from dataclasses import asdict
+
+        print_json(asdict(study))
+        return
+    from rich.table import Table
+
+    table = Table("speed, rpm", "finding", "held", title="the paper's findings")
+    for f in study.findings:
+        table.add_row(f"{f['speed_rpm']:g}", f["claim"], "yes" if f["held"] else "NO")
+    console.print(table)
+    console.print(f"report: {study.report}  ({study.wall_s:.0f} s)")
+
+
+@app.command()
+@clean_errors
+def sweep(
+    rig: RigArg,
+    vary: Annotated[
+        list[str],
+        typer.Option("--vary", help="NAME=START:STOP:N or NAME=A,B,C (repeat): speed (rpm) or "
+                     "a rig-file path such as contact.clearance=0.5um:3um:6."),
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", parser=path_value,
+                           help="Zarr store (a folder); re-running resumes it.")
+    ],
+    duration: Annotated[
+        float, typer.Option("--duration", parser=NUMBER, help="Simulated time per point, s.")
+    ] = 2.0,
+    settle: Annotated[
+        float | None,
+        typer.Option("--settle", parser=NUMBER, help="Statistics start, s (default 1 s, or a "
+                     "fifth of a shorter run)."),
+    ] = None,
+    speed: Annotated[
+        float | None,
+        typer.Option("--speed", parser=NUMBER, help="Speed when not varied, rpm."),
+    ] = None,
+    dt: Annotated[float, typer.Option("--dt", parser=NUMBER, help="Time step, s.")] = 1e-4,
+    design: Annotated[str, typer.Option("--design", help="grid, random or lhs.")] = "grid",
+    samples: Annotated[
+        int | None,
+        typer.Option("--samples", parser=WHOLE_NUMBER, help="Points of a random/lhs design."),
+    ] = None,
+    seed: Annotated[
+        int, typer.Option("--seed", parser=WHOLE_NUMBER, help="Seed of a random/lhs design.")
+    ] = 0,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="tcp://host:port of a dask cluster.")
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option("--workers", parser=WHOLE_NUMBER, help="Local workers (default: cores)."),
+    ] = None,
+    revolutions: Annotated[
+        int, typer.Option("--revolutions", parser=WHOLE_NUMBER,
+                          help="Poincaré samples kept per point.")
+    ] = 64,
+    records: Annotated[
+        Path | None,
+        typer.Option("--records", parser=path_value, help="Folder: one results file per point."),
+    ] = None,
+    retry_failed: Annotated[
+        bool, typer.Option("--retry-failed", help="Re-run points recorded as failed.")
+    ] = False,
+    contact: Annotated[str, typer.Option("--contact", help="implicit or explicit.")] = "implicit",
+    motor: Annotated[str, typer.Option("--motor", help="balance, pi or none.")] = "balance",
+    figures: Annotated[
+        Path | None,
+        typer.Option("--figures", parser=path_value,
+                     help="Folder for the regime map, bifurcation diagram and waterfall."),
+    ] = None,
+    json_out: JsonOpt = False,
+) -> None:
+    """Parameter sweep on dask: regimes, Poincaré samples, ½X..3X per point, in a Zarr store."""
+    from rubsim.sweep.command import run_command
+
+    run_command(rig, vary, duration=duration, settle=settle, speed=speed, dt=dt, design=design,
+                samples=samples, seed=seed, out=out, scheduler=scheduler, workers=workers,
+                revolutions=revolutions, records=records, retry_failed=retry_failed,
+                contact=contact, motor=motor, figures=figures, json_out=json_out)
+
+
+def _retarget(staging: Path, out: Path) -> None:
+    """Paths into the staging folder, in the study's JSON, name the final folder instead."""
+    from rubsim.atomic import write_text_atomic
+
+    for path in staging.rglob("*.json"):
+        text = path.read_text(encoding="utf-8")
+        if str(staging) in text:
+            write_text_atomic(path, text.replace(str(staging), str(out)))
+
+
