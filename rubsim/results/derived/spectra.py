@@ -1,19 +1,4 @@
-"""Derived signals of a run — spectra, orbits, RMS, contact statistics — computed one way.
-
-The figures (:mod:`rubsim.plots`), the symptom table (:mod:`rubsim.report.symptoms`) and the
-paper study (:mod:`rubsim.study`) all take their numbers from here, so a line read off a
-figure is the number in the table.
-
-Spectra: every spectrum analyses the settled record (:func:`rubsim.results.records.settled`)
-trimmed to :func:`spectrum_mask` — the longest leading part holding a whole number of
-:data:`SPECTRUM_BLOCK_REVS` revolutions (whole revolutions when the record is shorter) — with
-its mean removed (torsion: a straight line, as a free rigid-body twist may drift), a Hann
-window and peak scaling (:func:`rubsim.signal.spectrum.amplitude_spectrum`). At constant speed
-every shaft order from ⅓X up then falls on a bin and shows its true amplitude;
-:func:`line_amplitudes` reads the lines off such a spectrum, and :func:`probe_lines` gives a
-probe's lines that way (the numbers of its spectrum figure) — or, when the speed trend moves
-the lines off their bins (a run-up or coast-down), by order tracking on the shaft angle.
-"""
+"""Spectra and order lines of a run, one way for figures, table and study (see :mod:`rubsim.results.derived`)."""
 
 from __future__ import annotations
 
@@ -21,17 +6,13 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import detrend
 
 from rubsim.results import records as rec
-from rubsim.signal.contact_stats import ContactStatistics, contact_statistics
 from rubsim.signal.full_spectrum import FullSpectrum, full_spectrum
-from rubsim.signal.orders import OrderTrack, fit_orders, fundamental_order, order_track
+from rubsim.signal.orders import fit_orders, fundamental_order
 from rubsim.signal.spectrum import Spectrum, amplitude_spectrum
-from rubsim.signal.vibration import BandVibration, rms_displacement_velocity_acceleration
 from rubsim.signal.waterfall import Waterfall, waterfall_speed, waterfall_time
 from rubsim.simulation.results import SimulationResult
-from rubsim.units import UM
 
 TWO_PI = 2.0 * np.pi
 #: Revolutions per spectrum block: whole periods of ⅓X and ½X (and so of every order kX
@@ -50,6 +31,8 @@ WATERFALL_MIN_REVS = 4
 
 
 # -- spectra ----------------------------------------------------------------------------------
+
+
 def whole_revolutions(theta: ArrayLike, block: int = 1) -> NDArray[np.bool_]:
     """Mask of the leading samples spanning a whole number of ``block``-revolution blocks.
 
@@ -445,92 +428,6 @@ def synthesise_orders(
     return (np.exp(1j * np.outer(theta, k)) @ vectors).real
 
 
-def last_revolutions(theta: ArrayLike, revolutions: float) -> NDArray[np.bool_]:
-    """Mask of the samples in the last ``revolutions`` turns of the shaft.
-
-    Parameters
-    ----------
-    theta : array_like
-        Unwrapped shaft angle, rad.
-    revolutions : float
-        Turns kept.
-
-    Returns
-    -------
-    ndarray of bool
-    """
-    theta = np.asarray(theta, dtype=float)
-    return theta >= theta[-1] - revolutions * TWO_PI
-
-
-def orbit(
-    result: SimulationResult,
-    station: str,
-    settle: float | None = None,
-    orders: Sequence[float] | None = None,
-    relative: bool = False,
-    revolutions: float = ORBIT_REVOLUTIONS,
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """(x, y, θ) of the last orbit revolutions, µm and rad.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-    station : str
-        Station label.
-    settle : float or None
-        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
-    orders : sequence of float, optional
-        Keep only these shaft orders (fitted on the settled record's shaft angle).
-    relative : bool
-        The rotor relative to the seal (``relative_displacement``) instead of ``station``.
-    revolutions : float
-        Last revolutions returned.
-
-    Returns
-    -------
-    x, y : ndarray
-        Horizontal and vertical displacement, µm.
-    theta : ndarray
-        Unwrapped shaft angle, rad.
-    """
-    theta = rec.shaft_angle_rad(result, settle)
-    if relative:
-        x, y = (rec.relative_um(result, a, settle) for a in ("x", "y"))
-    else:
-        x, y = (rec.lateral_um(result, station, a, settle) for a in ("x", "y"))
-    if orders is not None:
-        x, y = (synthesise_orders(s, theta, orders) for s in (x, y))
-    keep = last_revolutions(theta, revolutions)
-    return x[keep], y[keep], theta[keep]
-
-
-def tracked_1x(
-    result: SimulationResult, station: str, axis: str, revs_per_block: int = 4
-) -> OrderTrack:
-    """The 1X vector of one probe per block of revolutions over the whole run (m).
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run (a run-up or coast-down, typically).
-    station : str
-        Station label.
-    axis : {"x", "y"}
-        Probe direction.
-    revs_per_block : int
-        Revolutions per tracking block.
-
-    Returns
-    -------
-    OrderTrack
-        Vectors in m, speed in rpm per block.
-    """
-    ds = result.dataset
-    x = ds["rotor_displacement"].sel(station=station, axis=axis).values
-    return order_track(x, result.time, ds["shaft_angle"].values, orders=(1.0,),
-                       revs_per_block=revs_per_block)
 
 
 def waterfall(
@@ -568,85 +465,3 @@ def waterfall(
 
 
 # -- RMS and contact --------------------------------------------------------------------------
-def detrended_rms(values: ArrayLike) -> float:
-    """RMS about a straight line (a drifting rigid-body mode or a ramp is not vibration).
-
-    Parameters
-    ----------
-    values : array_like
-        Record, any unit.
-
-    Returns
-    -------
-    float
-        RMS, units of ``values``.
-    """
-    return float(np.sqrt(np.mean(detrend(np.asarray(values, dtype=float), type="linear") ** 2)))
-
-
-def housing_vibration(result: SimulationResult, axis: str, settle: float | None) -> BandVibration:
-    """Housing displacement, velocity and acceleration RMS along ``axis`` (SI: m, m/s, m/s²).
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run (with housing records).
-    axis : {"x", "y", "z"}
-        Housing translation.
-    settle : float or None
-        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
-
-    Returns
-    -------
-    BandVibration
-        Over the whole band 0 .. fs/2.
-    """
-    metres = rec.housing_record(result, axis, settle)[0] * UM
-    fs = result.sample_rate
-    return rms_displacement_velocity_acceleration(metres, fs, 0.0, fs / 2.0)
-
-
-def per_revolution_peaks(result: SimulationResult) -> tuple[NDArray, NDArray]:
-    """Largest normal force in each complete revolution of the whole run, and its start time.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-
-    Returns
-    -------
-    start_s : ndarray
-        Start time of each complete revolution, s.
-    peak_n : ndarray
-        Its largest normal force, N. A partial last revolution is dropped: its peak may not
-        have come yet.
-    """
-    theta = np.unwrap(result.dataset["shaft_angle"].values)
-    rev = np.floor((theta - theta[0]) / TWO_PI).astype(int)
-    complete = int(np.floor((theta[-1] - theta[0]) / TWO_PI + 1e-9))
-    keep = rev < complete
-    if complete < 1:
-        return np.empty(0), np.empty(0)
-    rev, force, t = rev[keep], result.dataset["normal_force"].values[keep], result.time[keep]
-    starts = np.flatnonzero(np.diff(rev, prepend=rev[0] - 1))
-    return t[starts], np.maximum.reduceat(force, starts)
-
-
-def contact_stats(result: SimulationResult, settle: float | None) -> ContactStatistics:
-    """Contact statistics of the settled record (events, arcs, peaks, per revolution).
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-    settle : float or None
-        Seconds skipped at the start, s (None: :func:`rubsim.results.records.resolve_settle`).
-
-    Returns
-    -------
-    ContactStatistics
-    """
-    force = rec.settled(result, settle)["normal_force"].values
-    return contact_statistics(force, 1.0 / result.sample_rate,
-                              shaft_angle=rec.shaft_angle_rad(result, settle))
