@@ -268,8 +268,13 @@ def unbalance_response(
     unbalances: Sequence[Unbalance] | None = None,
     *,
     dofs: Sequence[int] | None = None,
+    components: bool = True,
 ) -> UnbalanceResponse:
     """Steady-state response to rotating unbalance at each speed.
+
+    The forces of the rig's components that turn with the shaft (``rotating_force``, e.g. a
+    thermal bow among ``rig.parts``) act with the unbalances: ``F(Omega) = Omega^2 f +
+    sum F_component(Omega)``.
 
     Parameters
     ----------
@@ -280,6 +285,8 @@ def unbalance_response(
         ``me`` (kg m), ``phase`` (rad), ``node``; default the rig's own.
     dofs : sequence of int, optional
         Global DOF indices to store (ask ``rig.dofs``); default every DOF.
+    components : bool
+        Include the components' rotating forces (default); False: the unbalances alone.
 
     Returns
     -------
@@ -290,10 +297,14 @@ def unbalance_response(
     f = unbalance_force(rig, unbalances)
     index = np.arange(rig.dofs.size) if dofs is None else np.asarray(dofs, dtype=int)
     out = np.zeros((speeds.size, index.size), complex)
+    parts = [c for c in rig.components() if hasattr(c, "rotating_force")] if components else []
     for i, omega in enumerate(speeds):
-        if omega == 0.0 or not f.any():
+        force = omega**2 * f
+        if parts:
+            force = force + rotating_force_vector(parts, rig.dofs, float(omega))
+        if omega == 0.0 or not force.any():
             continue
         s = assemble(rig, float(omega))
         dyn = sp.csc_matrix(s.K - omega**2 * s.M + 1j * omega * s.C)
-        out[i] = spla.splu(dyn).solve(omega**2 * f)[index]
+        out[i] = spla.splu(dyn).solve(force)[index]
     return UnbalanceResponse(speeds, out, index, rig.dofs, unbalances)

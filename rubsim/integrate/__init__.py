@@ -1,7 +1,8 @@
 """Time integration: Newmark with implicit contact on few DOF, compiled step loop.
 
 Public API: :func:`simulate_newmark`, :class:`NewmarkIntegrator`, the input specs
-(:class:`ContactSpec`, :class:`MotorSpec`, :class:`Unbalance`, :class:`SpeedProfile`), the
+(:class:`ContactSpec`, :class:`MotorSpec`, :class:`Unbalance`, :class:`RotatingForce`,
+:class:`SpeedProfile`), the
 user force (:class:`UserForce`), the contact laws (:data:`LAWS`, :class:`ContactLaw`), the
 results (:class:`NewmarkResult`, :class:`NewmarkState`), :class:`SimulationDiverged`,
 :class:`NewtonNotConverged`, :class:`NewtonWarning`, :func:`time_step_advice`, :func:`newmark_apparent_frequency`, :func:`pi_gains`,
@@ -20,6 +21,7 @@ from .newmark import NewmarkIntegrator, simulate_newmark
 from .specs import (
     ContactSpec,
     MotorSpec,
+    RotatingForce,
     SpeedProfile,
     Unbalance,
     UserForce,
@@ -38,6 +40,7 @@ __all__ = [
     "NewmarkState",
     "NewtonNotConverged",
     "NewtonWarning",
+    "RotatingForce",
     "SimulationDiverged",
     "SpeedProfile",
     "TimeStepAdvice",

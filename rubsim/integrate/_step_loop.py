@@ -66,9 +66,10 @@ def speed_at(prof_t, prof_w, t):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def add_unbalance(frc, angle, w, wd, rhs):  # pragma: no cover - compiled
-    """``rhs +=`` the unbalance forces at shaft angle ``angle``, speed ``w`` and acceleration
-    ``wd`` (:class:`~rubsim.integrate.specs.Unbalance`; the one definition, also used for
-    the start state's eq. 26)."""
+    """``rhs +=`` the unbalance and rotating forces at shaft angle ``angle``, speed ``w`` and
+    acceleration ``wd`` (:class:`~rubsim.integrate.specs.Unbalance`,
+    :class:`~rubsim.integrate.specs.RotatingForce`; the one definition, also used for the
+    start state's eq. 26)."""
     w2 = w * w
     for q in range(frc.unb_x.shape[0]):
         phi = angle + frc.unb_phase[q]
@@ -76,6 +77,15 @@ def add_unbalance(frc, angle, w, wd, rhs):  # pragma: no cover - compiled
         sph = np.sin(phi)
         rhs[frc.unb_x[q]] += frc.unb_me[q] * (w2 * cph + wd * sph)
         rhs[frc.unb_y[q]] += frc.unb_me[q] * (w2 * sph - wd * cph)
+    if frc.rot_pos.shape[0] > 0:
+        # Re((A + B (w^2 - i wd)) e^{i angle}) (RotatingForce)
+        ca = np.cos(angle)
+        sa = np.sin(angle)
+        for q in range(frc.rot_pos.shape[0]):
+            ar, ai = frc.rot_const[0, q], frc.rot_const[1, q]
+            br, bi = frc.rot_w2[0, q], frc.rot_w2[1, q]
+            rhs[frc.rot_pos[q]] += (ar * ca - ai * sa + w2 * (br * ca - bi * sa)
+                                    + wd * (br * sa + bi * ca))
 
 
 @njit(cache=True)

@@ -96,9 +96,12 @@ NonlinearOps.__doc__ = """Contacts, motor and user force on the ``m`` non-linear
 
 Forcing = namedtuple(
     "Forcing",
-    ["f_static", "unb_x", "unb_y", "unb_me", "unb_phase", "prof_t", "prof_w", "bound"],
+    ["f_static", "unb_x", "unb_y", "unb_me", "unb_phase", "rot_pos", "rot_const", "rot_w2",
+     "prof_t", "prof_w", "bound"],
 )
-Forcing.__doc__ = """Constant force, unbalances, speed table and divergence bounds."""
+Forcing.__doc__ = """Constant force, unbalances, rotating forces, speed table and divergence
+bounds. ``rot_pos`` (permuted positions), ``rot_const`` and ``rot_w2`` (rows: real and
+imaginary part) are the :class:`~rubsim.integrate.specs.RotatingForce` entries."""
 
 Records = namedtuple(
     "Records",

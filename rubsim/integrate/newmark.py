@@ -5,7 +5,8 @@ Contract (what the caller provides, what this module does)
 The caller gives the linear system ``M q'' + C q' + K q = f`` as ``scipy.sparse`` arrays in
 any DOF order (``C`` already holds ``Omega G``, bearing damping, ...; the matrices need not be
 symmetric), or a callable ``matrices_at(speed) -> (M, C, K)`` for speed-dependent runs, plus
-the forcing (:class:`~rubsim.integrate.specs.Unbalance`, a constant ``f_static``), the
+the forcing (:class:`~rubsim.integrate.specs.Unbalance`,
+:class:`~rubsim.integrate.specs.RotatingForce`, a constant ``f_static``), the
 contacts (:class:`~rubsim.integrate.specs.ContactSpec`), the drive
 (:class:`~rubsim.integrate.specs.MotorSpec`) and optionally a
 :class:`~rubsim.integrate.specs.UserForce`.
@@ -70,6 +71,7 @@ from .specs import (
     MOTOR_KIND_CODES,
     ContactSpec,
     MotorSpec,
+    RotatingForce,
     SpeedProfile,
     Unbalance,
     UserForce,
@@ -108,6 +110,8 @@ class NewmarkIntegrator:
     f_static : numpy.ndarray, optional
         Constant force (weight, ...), N and N m.
     unbalances : sequence of Unbalance
+    rotating_forces : sequence of RotatingForce
+        Further forces turning with the shaft (a component's ``rotating_force``).
     contacts : sequence of ContactSpec
     motor : MotorSpec, optional
         None applies no motor torque and adds no spring (only valid when the torsion is
@@ -149,6 +153,7 @@ class NewmarkIntegrator:
         speed: float | SpeedProfile | tuple[np.ndarray, np.ndarray],
         f_static: np.ndarray | None = None,
         unbalances: Sequence[Unbalance] = (),
+        rotating_forces: Sequence[RotatingForce] = (),
         contacts: Sequence[ContactSpec] = (),
         motor: MotorSpec | None = None,
         user_force: UserForce | None = None,
@@ -175,6 +180,7 @@ class NewmarkIntegrator:
         self.profile = SpeedProfile.of(speed)
         self.contacts = list(contacts)
         self.unbalances = list(unbalances)
+        self.rotating_forces = list(rotating_forces)
         self.motor = motor
         self.user_force = user_force
         self.dof_names = list(dof_names) if dof_names is not None else None
@@ -328,12 +334,21 @@ class NewmarkIntegrator:
             fs[mt.dof] += torque0
             self._motor_par[2] = torque0
         ub = self.unbalances
+        rot_dofs = [d for r in self.rotating_forces for d in r.dofs]
+        if any(not 0 <= d < self.n for d in rot_dofs):
+            raise ValueError(f"RotatingForce.dofs must be in 0..{self.n - 1}")
+        const = np.concatenate([r.constant for r in self.rotating_forces] or [np.zeros(0)])
+        w2 = np.concatenate([r.per_speed_squared for r in self.rotating_forces]
+                            or [np.zeros(0)])
         return Forcing(
             f_static=np.ascontiguousarray(fs[self.perm]),
             unb_x=np.asarray([self.iperm[u.dof_x] for u in ub], dtype=np.int64),
             unb_y=np.asarray([self.iperm[u.dof_y] for u in ub], dtype=np.int64),
             unb_me=np.asarray([u.me for u in ub], dtype=np.float64),
             unb_phase=np.asarray([u.phase for u in ub], dtype=np.float64),
+            rot_pos=np.asarray(self.iperm[rot_dofs] if rot_dofs else [], dtype=np.int64),
+            rot_const=np.ascontiguousarray([const.real, const.imag], dtype=np.float64),
+            rot_w2=np.ascontiguousarray([w2.real, w2.imag], dtype=np.float64),
             prof_t=self.profile.times,
             prof_w=self.profile.speeds,
             bound=self.bound,
@@ -376,12 +391,7 @@ class NewmarkIntegrator:
         f[self.nl.pos] += g
         mm, cc, kk = self.matrices_at_speed(w0)
         rhs = f - cc @ vp - kk @ xp
-        try:
-            ap = spla.splu(sp.csc_matrix(mm)).solve(rhs)
-        except RuntimeError as err:  # singular M
-            raise ValueError(
-                "M is singular: eq. 26 cannot give a0 (pass initial_state with a)"
-            ) from err
+        ap = initial_acceleration(mm, kk, rhs)
         a = np.empty(n)
         a[self.perm] = ap
         power = cout[:, O_FRICTION] * cout[:, O_SLIDE]
@@ -542,6 +552,43 @@ class NewmarkIntegrator:
         value = float(xp[pos])
         cause = likely_cause(self, int(counters[C_NEWTON_FAIL]), value)
         raise SimulationDiverged(t0 + step * self.dt, step, dof, name, value, cause)
+
+
+def initial_acceleration(M, K, rhs: np.ndarray) -> np.ndarray:
+    """``a0`` of eq. 26, ``M a0 = rhs``, also when some DOF have no mass.
+
+    DOF whose row and column of ``M`` are zero (a massless shaft's nodes) carry no inertia:
+    ``a0`` is solved on the massive DOF alone, and the massless DOF follow them
+    quasi-statically, ``a_s = -K_ss^-1 K_sm a_m`` (static condensation, exact when the massless
+    DOF carry neither damping nor force; with average acceleration ``a`` of a massless DOF
+    enters no later step).
+
+    Raises
+    ------
+    ValueError
+        If the mass matrix of the massive DOF is singular.
+    """
+    M = sp.csr_array(M)
+    weight = abs(M).sum(axis=0) + abs(M).sum(axis=1)
+    massive = np.flatnonzero(weight > 0)
+    a = np.zeros(M.shape[0])
+    try:
+        if massive.size == M.shape[0]:
+            return spla.splu(sp.csc_matrix(M)).solve(rhs)
+        if massive.size:
+            mm = sp.csc_matrix(M[massive][:, massive])
+            a[massive] = spla.splu(mm).solve(rhs[massive])
+    except RuntimeError as err:  # singular M
+        raise ValueError("M is singular: eq. 26 cannot give a0 (pass initial_state with a)"
+                         ) from err
+    free = np.flatnonzero(weight == 0)
+    K = sp.csr_array(K)
+    try:
+        kss = sp.csc_matrix(K[free][:, free])
+        a[free] = -spla.splu(kss).solve(K[free][:, massive] @ a[massive])
+    except RuntimeError:  # the massless DOF alone are not held: leave them at zero
+        a[free] = 0.0
+    return a
 
 
 def simulate_newmark(

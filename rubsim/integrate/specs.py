@@ -296,6 +296,48 @@ class Unbalance:
 
 
 @dataclass(frozen=True)
+class RotatingForce:
+    """A force turning with the shaft at 1X (rotor-fixed), on chosen DOF.
+
+    At shaft angle ``phi`` (``integral(Omega dt)``), speed ``Omega`` and angular acceleration
+    ``dOmega/dt`` the force on ``dofs`` is::
+
+        f = Re((constant + per_speed_squared (Omega^2 - i dOmega/dt)) e^{i phi})
+
+    ``constant`` is a force fixed in the rotor (a thermal bow's ``K_shaft`` times the bow);
+    ``per_speed_squared`` grows with the speed as an unbalance's does (an
+    :class:`Unbalance` ``me`` at ``phase`` is ``me e^{i phase} (1, -i)`` on its x, y,
+    with its tangential term ``me dOmega/dt``). At constant speed the force is
+    ``Re(F e^{i Omega t})`` with ``F = constant + Omega^2 per_speed_squared``, the complex
+    amplitude of :func:`rubsim.analysis.unbalance.unbalance_response`.
+
+    Parameters
+    ----------
+    dofs : sequence of int
+        Global DOF indices.
+    constant, per_speed_squared : array_like of complex
+        One amplitude per DOF: N (N m on rotations), and N s^2 (kg m).
+    """
+
+    dofs: tuple[int, ...]
+    constant: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+    per_speed_squared: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        dofs = tuple(int(d) for d in self.dofs)
+        n = len(dofs)
+        object.__setattr__(self, "dofs", dofs)
+        for name in ("constant", "per_speed_squared"):
+            value = getattr(self, name)
+            value = np.zeros(n, complex) if value is None else np.asarray(value, complex)
+            if value.shape != (n,):
+                raise ValueError(f"RotatingForce.{name} must have one value per DOF ({n})")
+            if not np.all(np.isfinite(value)):
+                raise ValueError(f"RotatingForce.{name} must be finite")
+            object.__setattr__(self, name, value)
+
+
+@dataclass(frozen=True)
 class SpeedProfile:
     """Nominal spin speed as a table, linearly interpolated (held beyond the ends).
 

@@ -12,7 +12,9 @@ Probe groups (``RunOptions.record``):
 - ``motor``: ``motor_torque``.
 
 Only displacements are recorded at the probes, plus the drive-end torsional velocity (for
-``drive_speed``): no other probe velocity is kept. Every ``record_every``-th step is kept, for
+``drive_speed``): no other probe velocity is kept. A station's DOF held at zero by a
+constraint (a pinned support's x and y, a torsion-only inertia's lateral DOF) is not probed
+and is recorded as 0: its free DOF are probed as at any station. Every ``record_every``-th step is kept, for
 the per-step quantities (contact, speed, motor) as for the probes.
 """
 
@@ -93,8 +95,11 @@ class RecordPlan:
     stations : dict[str, int]
         Station label -> 0-based node.
     probes : numpy.ndarray
-        Global DOF whose displacements are probed: (x, y, rz) per station, the housing's 6
-        DOF, the drive rz.
+        Global DOF whose displacements are probed: the free ones of (x, y, rz) per station,
+        the housing's 6 DOF, the drive rz.
+    station_columns : numpy.ndarray of int, shape (n_stations, 3)
+        Column of ``probes`` holding each station's x, y and rz; -1 for a DOF held at zero
+        by a constraint (recorded as 0).
     groups : tuple of str
     every : int
         Keep every so many steps.
@@ -110,6 +115,7 @@ class RecordPlan:
     every: int
     housing: bool
     contact_station: str
+    station_columns: np.ndarray
 
     @property
     def velocity_probes(self) -> np.ndarray:
@@ -120,17 +126,27 @@ class RecordPlan:
     def of(cls, rig: Rig, groups: tuple[str, ...] = GROUPS, every: int = 1) -> RecordPlan:
         dofs = rig.dofs
         st = stations(rig)
-        probes = []
-        for node in st.values():
-            probes += [dofs.rotor(node, "x"), dofs.rotor(node, "y"), dofs.rotor(node, "rz")]
+        probes: list[int] = []
+        columns = np.full((len(st), 3), -1, dtype=np.int64)
+        for i, node in enumerate(st.values()):
+            for j, d in enumerate(("x", "y", "rz")):
+                if dofs.is_free(node, d):
+                    columns[i, j] = len(probes)
+                    probes.append(dofs.rotor(node, d))
         if rig.housing is not None:
             probes += [dofs.housing(d) for d in HOUSING_DOF]
         probes.append(dofs.rotor(drive_node(rig), "rz"))
         contact = ""
         if rig.contact is not None:
             contact = list(st)[list(st.values()).index(rig.contact.node)]
-        return cls(st, np.asarray(probes, dtype=np.int64), tuple(groups), int(every),
-                   rig.housing is not None, contact)
+        return cls(stations=st, probes=np.asarray(probes, dtype=np.int64),
+                   groups=tuple(groups), every=int(every), housing=rig.housing is not None,
+                   contact_station=contact, station_columns=columns)
+
+    @property
+    def n_station_probes(self) -> int:
+        """Probes taken by the stations (the housing's and the drive's follow them)."""
+        return int(np.count_nonzero(self.station_columns >= 0))
 
     # -- layout --------------------------------------------------------------------------
     def variables(self) -> dict[str, tuple[str, ...]]:
@@ -189,12 +205,19 @@ class RecordPlan:
         px, pv = part.probe_x[s:], part.probe_v[s:]
         lo = 0 if first else k
         g, ns = self.groups, len(self.stations)
-        rotor = px[:, : 3 * ns].reshape(-1, ns, 3)
+        cols = self.station_columns
+        if np.all(cols >= 0):
+            rotor = px[:, : 3 * ns].reshape(-1, ns, 3)
+        else:  # DOF held at zero by a constraint are recorded as 0
+            rotor = np.zeros((px.shape[0], ns, 3))
+            held = cols >= 0
+            rotor[:, held] = px[:, cols[held]]
+        nsp = self.n_station_probes
         out = {"time": part.probe_time[s:]}
         if "rotor" in g:
             out["rotor_displacement"] = np.transpose(rotor[:, :, :2], (1, 2, 0))
         if self.housing:
-            h = px[:, 3 * ns : 3 * ns + 6].T
+            h = px[:, nsp : nsp + 6].T
             if "housing" in g:
                 out["housing"] = h
             if "rotor" in g and self.contact_station:

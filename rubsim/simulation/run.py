@@ -36,6 +36,7 @@ from rubsim.integrate.newmark import NewmarkIntegrator
 from rubsim.integrate.specs import (
     ContactSpec,
     MotorSpec,
+    RotatingForce,
     SpeedProfile,
     Unbalance,
     rotor_polar_inertia,
@@ -128,10 +129,60 @@ def _motor(rig: Rig, opts: RunOptions, M) -> MotorSpec:
     return MotorSpec(kind=opts.motor, dof=dof)
 
 
+#: A component's rotating force is split as ``A + B Omega^2`` when it matches this form to
+#: this fraction of its size at two more speeds.
+_ROTATING_FIT_RTOL = 1e-9
+
+
+def rotating_forces(rig: Rig, opts: RunOptions) -> list[RotatingForce]:
+    """The components' forces turning with the shaft (``rotating_force``) for the integrator.
+
+    A component gives the complex amplitude ``F(Omega)`` at a speed; the step loop needs it
+    at every speed of the run, as ``F = A + B Omega^2`` (``A`` fixed in the rotor, a bow;
+    ``B`` an unbalance-like term, which also gets its tangential share ``-i B dOmega/dt``).
+    ``A = F(0)`` and ``B`` from the top speed of the run; the split is checked at two more
+    speeds. A force of another form is taken at the start speed in a constant-speed run and
+    refused in a speed profile.
+
+    Raises
+    ------
+    InputError
+        A rotating force not of the form ``A + B Omega^2`` in a run with a speed profile.
+    """
+    speeds = (np.array([opts.start_speed]) if opts.speed_rpm is not None
+              else np.asarray(opts.profile[1], float) * RPM)
+    top = float(np.max(np.abs(speeds))) or 1.0
+    out = []
+    for part in rig.components():
+        method = getattr(part, "rotating_force", None)
+        if method is None:
+            continue
+        idx = rig.dofs.locate(part.dof_keys())
+        keep = idx >= 0
+        a = np.asarray(method(0.0), complex)[keep]
+        b = (np.asarray(method(top), complex)[keep] - a) / top**2
+        fits = True
+        for w in (0.5 * top, float(np.min(np.abs(speeds)))):
+            f = np.asarray(method(w), complex)[keep]
+            fits &= bool(np.all(np.abs(f - a - b * w**2)
+                                <= _ROTATING_FIT_RTOL * max(np.max(np.abs(f), initial=0.0),
+                                                            np.max(np.abs(a), initial=0.0))))
+        if not fits:
+            if opts.speed_rpm is None:
+                raise InputError(f"the rotating force of {type(part).__name__} is not of the "
+                                 "form A + B Omega^2: only a constant-speed run can take it")
+            a = np.asarray(method(opts.start_speed), complex)[keep]
+            b = np.zeros_like(a)
+        if np.any(a) or np.any(b):
+            out.append(RotatingForce(tuple(idx[keep]), constant=a, per_speed_squared=b))
+    return out
+
+
 def _initial(rig: Rig, opts: RunOptions) -> tuple[np.ndarray, np.ndarray]:
     speed = opts.start_speed
     static = static_deflection(rig, speed)
-    if opts.initial == "rest" or not rig.unbalances:
+    turning = any(hasattr(c, "rotating_force") for c in rig.components())
+    if opts.initial == "rest" or not (rig.unbalances or turning):
         return static.displacement.copy(), np.zeros(rig.dofs.size)
     response = unbalance_response(rig, np.array([speed]))
     q, v = response.harmonic_state(0.0, static=static)
@@ -182,6 +233,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
         speed=speed,
         f_static=static_load_vector(rig)[0],  # in rig.static_state, as _initial
         unbalances=unbalances,
+        rotating_forces=rotating_forces(rig, opts),
         contacts=contacts,
         motor=_motor(rig, opts, system.M),
         scheme=opts.contact_scheme,
