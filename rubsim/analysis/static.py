@@ -28,7 +28,7 @@ import scipy.sparse.linalg as spla
 from rubsim.assembly import assemble, constant_force_vector, gravity_vector
 from rubsim.dofs import DofMap
 from rubsim.errors import InputError
-from rubsim.model.rig import STATIC_STATES, Rig
+from rubsim.model.rig import STATIC_STATES, Contact, Rig
 from rubsim.model.statics import (  # noqa: F401 (the static bearing loads live with the model)
     check_supported,
     reference_bearing_load,
@@ -323,6 +323,26 @@ class SealInterference:
         }
 
 
+def static_contact_force(contact: Contact, penetration: float) -> float:
+    """The contact's normal force at a static penetration (``p' = 0``), N, by its law.
+
+    The penalty law is ``k p``; any other law of :data:`rubsim.integrate.laws.LAWS` (Hertz:
+    ``k p^n``) is evaluated by its own (uncompiled) function, so the static force and the
+    time integration use one definition.
+    """
+    if contact.law == "penalty":
+        return contact.stiffness * penetration
+    from rubsim.integrate.laws import law_of  # numba: only for a law other than penalty
+
+    law = law_of(contact.law)
+    values = {"stiffness": contact.stiffness, "damping": contact.damping,
+              **dict(contact.law_parameters)}
+    row = law.row({k: v for k, v in values.items() if k in law.parameters})
+    function = getattr(law.function, "py_func", law.function)  # (JIT disabled: itself)
+    force = function(float(penetration), 0.0, row)[0]
+    return max(float(force), 0.0)
+
+
 def seal_interference(
     rig: Rig, speed: float, static_state: str | None = None
 ) -> SealInterference:
@@ -390,6 +410,6 @@ def seal_interference(
         clearance=float(c.clearance),
         interference=penetration,
         facing=facing,
-        normal_force=c.stiffness * penetration if touching else 0.0,
+        normal_force=static_contact_force(c, penetration) if touching else 0.0,
         contact_origin=centre - _housing_seal_point(rig, q),
     )

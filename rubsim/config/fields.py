@@ -120,6 +120,52 @@ RayleighMass = Annotated[float, _q(None, lim.RAYLEIGH_MASS)]
 RayleighStiffness = Annotated[float, _q(None, lim.RAYLEIGH_STIFFNESS)]
 Gravity = Annotated[float, _q(None, lim.GRAVITY)]
 NodeRef = Annotated[StrictInt | str, BeforeValidator(_node_ref)]
+HertzExponent = Annotated[float, _q(None, lim.HERTZ_EXPONENT)]
+
+
+def _number_or_text(raw):
+    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+        raise ValueError(f"expected a stiffness, got {raw!r}")  # noqa: TRY004
+    return float(raw) if isinstance(raw, int) else raw
+
+
+#: A contact stiffness as written (a number or ``"<number> <unit>"``): its unit depends on
+#: the contact law, so :func:`contact_stiffness` reads it once the law is known.
+ContactStiffness = Annotated[float | str, BeforeValidator(_number_or_text)]
+
+
+def contact_stiffness(raw: float | str, law: str, exponent: float | None) -> float:
+    """A contact stiffness in SI: N/m for the penalty law, N/m^n for the Hertz law.
+
+    The Hertz stiffness is a bare number (N/m^n) or ``"<number> N/m^<n>"`` with ``n`` the
+    law's exponent (``"3e10 N/m^1.5"``): a unit stating another exponent is refused.
+
+    Raises
+    ------
+    ValueError
+        A value that cannot be read, has the wrong unit, or is out of range.
+    """
+    if law != "hertz":
+        return _q("stiffness", lim.STIFFNESS).func(raw)
+    n = 1.5 if exponent is None else float(exponent)
+    value = raw
+    if not _is_bare(raw):
+        number, unit = str(raw).strip().split(None, 1)
+        base, _, power = unit.replace(" ", "").partition("^")
+        try:
+            p = float(power) if base == "N/m" else None
+        except ValueError:
+            p = None
+        if p is None or abs(p - n) > 1e-9 * n:
+            raise ValueError(
+                f"a Hertz stiffness is in N/m^n with n the exponent ({lim.fmt(n)}): write "
+                f"\"{number} N/m^{lim.fmt(n)}\" or a bare number, got {raw!r}")
+        value = number
+    value = parse_quantity(value, "number")
+    why = lim.HERTZ_STIFFNESS.problem(value)
+    if why is not None:
+        raise ValueError(why)
+    return value
 
 
 def _load_or_auto(raw):

@@ -133,6 +133,14 @@ STIFFNESS = Limit("stiffness", 1.0, 1e13, "N/m")
 DIRECT_STIFFNESS = Limit("direct stiffness", 0.0, 1e13, "N/m")
 #: Cross-coupled bearing stiffness kxy, kyx: |k| <= 1e13 N/m.
 CROSS_STIFFNESS = Limit("cross-coupled stiffness", -1e13, 1e13, "N/m")
+#: Stiffness k of the Hertz-type contact law ``N = k p^n``, N/m^n (a bare number, or the unit
+#: written with the law's exponent: ``"3e10 N/m^1.5"``): 1 .. 1e16 N/m^n (steel on steel,
+#: a 25 mm sphere on a flat: (4/3) E* sqrt(R) ~ 1.7e10 N/m^1.5).
+HERTZ_STIFFNESS = Limit("Hertz stiffness", 1.0, 1e16, "N/m^n")
+#: Exponent n of the Hertz-type contact law (dimensionless): 1 (the penalty law) .. 3
+#: (Hertz: 1.5 for a sphere or a crossed cylinder; the bounds of
+#: ``rubsim.integrate.laws.LAWS["hertz"]``).
+HERTZ_EXPONENT = Limit("Hertz exponent", 1.0, 3.0)
 #: Dampers (pedestal, contact, direct bearing cxx, cyy): 0 .. 1e10 N s/m.
 DAMPING = Limit("damping", 0.0, 1e10, "N s/m")
 #: Cross-coupled bearing damping cxy, cyx: |c| <= 1e10 N s/m.

@@ -285,6 +285,8 @@ def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
         regularisation_velocity=c.regularisation_velocity,
         reference=c.reference,
         offset=(c.offset[0], c.offset[1]),
+        law=c.law,
+        law_parameters=c.law_parameters(),
     )
 
 

@@ -16,20 +16,32 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Discriminator, Field, PrivateAttr, StrictInt, Tag, model_validator
+from pydantic import (
+    Discriminator,
+    Field,
+    PrivateAttr,
+    StrictInt,
+    Tag,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from rubsim.config import limits as lim
 from rubsim.config.bearing_types import DEFAULT_BEARING_TYPE, bearing_union
+from rubsim.config.fields import contact_stiffness
 from rubsim.config.fields import (
     Angle,
     Bore,
     Clearance,
+    ContactStiffness,
     DampingValue,
     Density,
     Diameter,
     Elements,
     FrequencyHz,
     Friction,
+    HertzExponent,
     Gravity,
     HousingDamping6,
     HousingInertia,
@@ -211,12 +223,19 @@ class ContactSection(Strict):
     ``"bearing_line"``, the straight line through the bearing centres. A clearance <= 0 is a
     preload (the seal interferes with the rotor at rest). ``stator = "rigid"`` rubs on a
     fixed, rigid stator (no ``[housing]``); the default ``"housing"`` on the seal ring.
+
+    The normal force law (:mod:`rubsim.integrate.laws`): ``law = "penalty"`` (the default,
+    ``N = k p + c p'``, ``stiffness`` in N/m) or ``"hertz"`` (``N = k p^n + c p'``,
+    ``exponent`` n dimensionless, default 1.5, ``stiffness`` in N/m^n: a bare number or
+    ``"3e10 N/m^1.5"``, the unit stating the exponent).
     """
 
     node: NodeRef
     kind: Literal["point", "arc", "annular"] = "point"
+    law: Literal["penalty", "hertz"] = "penalty"
+    exponent: HertzExponent | None = None
     clearance: Clearance
-    stiffness: Stiffness
+    stiffness: ContactStiffness
     friction: Friction = 0.3
     direction: Angle = 0.0
     arc: Annotated[list[Angle], Field(min_length=2, max_length=2)] = [-math.pi, math.pi]
@@ -237,6 +256,26 @@ class ContactSection(Strict):
         if isinstance(data, dict) and "clearance" in data:
             spec._clearance_bare = _is_bare(data["clearance"])
         return spec
+
+    @field_validator("exponent")
+    @classmethod
+    def _exponent_of_hertz(cls, value, info: ValidationInfo):
+        law = info.data.get("law", "penalty")
+        if value is not None and law != "hertz":
+            raise ValueError(f"exponent is a parameter of law = \"hertz\", not of {law!r}")
+        return value
+
+    @field_validator("stiffness")
+    @classmethod
+    def _stiffness_of_law(cls, value, info: ValidationInfo) -> float:
+        """To SI with the law's unit: N/m (penalty) or N/m^n (Hertz)."""
+        return contact_stiffness(value, info.data.get("law", "penalty"),
+                                 info.data.get("exponent"))
+
+    def law_parameters(self) -> tuple[tuple[str, float], ...]:
+        """The law's parameters besides stiffness and damping, as (name, value) pairs."""
+        return (("exponent", 1.5 if self.exponent is None else self.exponent),) \
+            if self.law == "hertz" else ()
 
     @model_validator(mode="after")
     def _arc(self):

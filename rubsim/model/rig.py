@@ -105,6 +105,11 @@ class Contact:
         the bearing centres (docs/seal.md).
     offset : tuple[float, float]
         Seal centre minus the reference point, (x, y), m.
+    law : str
+        Normal force law, a name in :data:`rubsim.integrate.laws.LAWS` (``"penalty"``:
+        ``k p + c p'``, ``stiffness`` in N/m; ``"hertz"``: ``k p^n + c p'``, N/m^n).
+    law_parameters : tuple of (str, float)
+        The law's parameters besides stiffness and damping (Hertz: ``("exponent", n)``).
     """
 
     node: int
@@ -119,6 +124,8 @@ class Contact:
     regularisation_velocity: float = 1e-3
     reference: str = "static"
     offset: tuple[float, float] = (0.0, 0.0)
+    law: str = "penalty"
+    law_parameters: tuple[tuple[str, float], ...] = ()
 
 
 #: How the rotor carries its weight; see :mod:`rubsim.analysis.static` and docs/seal.md.

@@ -27,9 +27,15 @@ SPEED_MATCH = 1e-3
 
 #: Rig fields that do not change the physics.
 _NOT_PHYSICS = ("description", "notes")
-#: Rig fields added after results files carried fingerprints: hashed only when not empty, so
-#: a rig that does not use them keeps the fingerprint of its earlier files.
-_LATER_FIELDS = ("inertias", "parts")
+#: Fields added after results files carried fingerprints, with their value before: hashed
+#: only when they differ from it (None: when not empty), so a rig that does not use them
+#: keeps the fingerprint of its earlier files.
+_LATER_FIELDS = {"inertias": None, "parts": None, "law": "penalty", "law_parameters": None}
+
+
+def _as_before(name: str, value) -> bool:
+    before = _LATER_FIELDS[name]
+    return not value if before is None else value == before
 
 
 def _feed(h, obj) -> None:
@@ -38,7 +44,7 @@ def _feed(h, obj) -> None:
         for f in dataclasses.fields(obj):
             if f.name in _NOT_PHYSICS:
                 continue
-            if f.name in _LATER_FIELDS and not getattr(obj, f.name):
+            if f.name in _LATER_FIELDS and _as_before(f.name, getattr(obj, f.name)):
                 continue
             h.update(f.name.encode())
             _feed(h, getattr(obj, f.name))

@@ -102,8 +102,8 @@ def contact_spec(rig: Rig, centre: tuple[float, float] = (0.0, 0.0)) -> ContactS
         offset=offset,
         regularisation_velocity=c.regularisation_velocity,
         centre=(float(centre[0]), float(centre[1])),
-        law=getattr(c, "law", "penalty"),  # (a rig model without a law field: penalty)
-        law_parameters=getattr(c, "law_parameters", ()),
+        law=c.law,
+        law_parameters=c.law_parameters,
     )
 
 
