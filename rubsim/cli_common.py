@@ -234,47 +234,26 @@ def check_speed(rpm: float, option: str = "--speed", minimum: float = 0.0) -> fl
 def check_bearing_speeds(rig, speeds_rpm, option: str) -> None:
     """Refuse speeds at which a bearing of ``rig`` is not defined (one rule for every command).
 
-    An oil-film (short-journal) bearing needs the journal to turn (speed > 0); a tabulated
+    Each bearing model says where it is not defined (``BearingModel.speed_problem``): an
+    oil-film (short-journal) bearing needs the journal to turn (speed > 0); a tabulated
     bearing is defined over its table's speeds unless it is told to hold the end values.
     """
-    from rubsim.elements.bearings import ShortJournalBearing, TabulatedBearing
-
-    rpm = np.atleast_1d(np.asarray(speeds_rpm, dtype=float))
+    speeds = np.atleast_1d(np.asarray(speeds_rpm, dtype=float)) * (2.0 * math.pi / 60.0)
     for i, support in enumerate(rig.bearings, 1):
-        model, where = support.model, f"bearing {i} (node {support.node + 1})"
-        if isinstance(model, ShortJournalBearing) and rpm.min() <= 0.0:
-            raise UsageError(
-                f"{option}: {rpm.min():g} rpm: the oil-film {where} needs the journal to turn; "
-                "give speeds > 0 rpm"
-            )
-        if isinstance(model, TabulatedBearing) and getattr(model, "_extrapolate", "error") == "error":
-            lo, hi = (v * 60.0 / (2.0 * math.pi) for v in model.speed_range)
-            if rpm.min() < lo * (1 - 1e-9) or rpm.max() > hi * (1 + 1e-9):
-                raise UsageError(
-                    f"{option}: the table of {where} covers {lo:g}..{hi:g} rpm only"
-                )
+        problem = support.model.speed_problem(speeds, f"bearing {i} (node {support.node + 1})")
+        if problem is not None:
+            raise UsageError(f"{option}: {problem}")
 
 
 def default_modal_speed(rig) -> float:
     """The speed ``modal`` uses without ``--speed``, rpm.
 
-    0 rpm when no bearing depends on speed; otherwise the lowest speed of a tabulated
-    bearing's table, or :data:`OIL_FILM_DEFAULT_RPM` for oil-film bearings (which are not
-    defined at rest).
+    The highest of the bearing models' lowest defined speeds
+    (``BearingModel.default_modal_rpm``): 0 rpm when no bearing depends on speed, a
+    tabulated bearing's lowest table speed, ``ShortJournalBearing.DEFAULT_MODAL_RPM`` for
+    oil-film bearings (which are not defined at rest).
     """
-    from rubsim.elements.bearings import ShortJournalBearing, TabulatedBearing
-
-    lows = [0.0]
-    for support in rig.bearings:
-        if isinstance(support.model, TabulatedBearing):
-            lows.append(support.model.speed_range[0] * 60.0 / (2.0 * math.pi))
-        elif isinstance(support.model, ShortJournalBearing):
-            lows.append(OIL_FILM_DEFAULT_RPM)
-    return max(lows)
-
-
-#: ``modal`` without ``--speed`` on a rig with oil-film bearings, rpm.
-OIL_FILM_DEFAULT_RPM = 1000.0
+    return max([0.0, *(support.model.default_modal_rpm() for support in rig.bearings)])
 
 
 def to_jsonable(obj: Any) -> Any:

@@ -63,6 +63,7 @@ from pydantic import BaseModel
 from scipy.optimize import least_squares
 
 from rubsim.assembly import assemble
+from rubsim.config import paths
 from rubsim.config.loader import RigFileError, build_rig, parse_rig
 from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF
 from rubsim.model.rig import Rig
@@ -174,19 +175,6 @@ class Target:
 # -- paths into the rig-file table ---------------------------------------------------------------
 
 
-def _step(node: Any, token: str, path: str) -> tuple[Any, Any]:
-    """Container key for ``token`` in ``node`` (a list index from 1, or a mapping key)."""
-    if isinstance(node, list):
-        if not token.isdigit() or not 1 <= int(token) <= len(node):
-            raise CalibrationError(f"{path}: {token!r} is not an entry 1..{len(node)} of a list")
-        return node, int(token) - 1
-    if isinstance(node, dict):
-        if token not in node:
-            raise CalibrationError(f"{path}: no key {token!r} (keys: {', '.join(node)})")
-        return node, token
-    raise CalibrationError(f"{path}: cannot descend into {type(node).__name__} at {token!r}")
-
-
 def get_path(data: dict | BaseModel, path: str) -> Any:
     """The value at a dotted path in a rig-file table or a validated :class:`RigFile`.
 
@@ -196,22 +184,13 @@ def get_path(data: dict | BaseModel, path: str) -> Any:
         The raw TOML table (values as written, possibly with units) or the validated schema
         object (values in SI).
     path : str
-        Dotted path, list entries counted from 1.
+        Dotted path, list entries counted from 1 (:mod:`rubsim.config.paths`).
 
     Returns
     -------
     Any
     """
-    node: Any = data
-    for token in path.split("."):
-        if isinstance(node, BaseModel):
-            if token not in type(node).model_fields:
-                raise CalibrationError(f"{path}: {type(node).__name__} has no field {token!r}")
-            node = getattr(node, token)
-            continue
-        container, key = _step(node, token, path)
-        node = container[key]
-    return node
+    return paths.get_path(data, path, CalibrationError)
 
 
 def set_path(data: dict, path: str, value: float) -> dict:
@@ -231,18 +210,7 @@ def set_path(data: dict, path: str, value: float) -> dict:
     -------
     dict
     """
-    out = copy.deepcopy(data)
-    tokens = path.split(".")
-    node: Any = out
-    for token in tokens[:-1]:
-        container, key = _step(node, token, path)
-        node = container[key]
-    if isinstance(node, dict):  # a field left at its schema default may be set too
-        node[tokens[-1]] = float(value)
-        return out
-    container, key = _step(node, tokens[-1], path)
-    container[key] = float(value)
-    return out
+    return paths.set_path(data, path, float(value), CalibrationError)
 
 
 def _with_values(data: dict, parameters: Sequence[ParameterSpec], values: np.ndarray) -> dict:

@@ -130,6 +130,19 @@ class BearingModel(ABC):
             K, _ = self.coefficients_many([0.0])
         return float(K[:, 0, 0].min()), float(K[:, 1, 1].min())
 
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """Why the model is not defined at some of ``speeds`` (rad/s), or None.
+
+        The default: defined at every speed. ``where`` names the bearing in the message
+        (``"bearing 1 (node 3)"``); the command line prefixes the option.
+        """
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """The lowest speed a modal analysis without a given speed may take, rpm (0: the
+        model is defined at rest)."""
+        return 0.0
+
     @abstractmethod
     def describe(self) -> dict[str, Any]:
         """Metadata: at least ``{"type": str, "parameters": dict, "units": dict}``.
@@ -260,6 +273,20 @@ class TabulatedBearing(BearingModel):
     def speed_range(self) -> tuple[float, float]:
         """Lowest and highest table speed, rad/s."""
         return float(self._speeds[0]), float(self._speeds[-1])
+
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """Outside the table's speeds (unless told to hold the end values)."""
+        if self._extrapolate != "error":
+            return None
+        rpm = np.atleast_1d(np.asarray(speeds, float)) * 60.0 / (2.0 * np.pi)
+        lo, hi = (v * 60.0 / (2.0 * np.pi) for v in self.speed_range)
+        if rpm.min() < lo * (1 - 1e-9) or rpm.max() > hi * (1 + 1e-9):
+            return f"the table of {where} covers {lo:g}..{hi:g} rpm only"
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """The table's lowest speed, rpm."""
+        return self.speed_range[0] * 60.0 / (2.0 * np.pi)
 
     def _evaluate(self, speeds: np.ndarray) -> np.ndarray:
         lo, hi = self.speed_range

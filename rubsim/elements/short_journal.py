@@ -433,6 +433,21 @@ class ShortJournalBearing(BearingModel):
         R = self._rot
         return R @ Kb @ R.T, R @ Cb @ R.T
 
+    #: ``modal`` without a given speed on a rig with oil-film bearings, rpm.
+    DEFAULT_MODAL_RPM = 1000.0
+
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """An oil film needs the journal to turn: speeds <= 0 are refused."""
+        low = float(np.min(speeds)) * 60.0 / (2.0 * math.pi)
+        if low <= 0.0:
+            return (f"{low:g} rpm: the oil-film {where} needs the journal to turn; give "
+                    "speeds > 0 rpm")
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """:attr:`DEFAULT_MODAL_RPM` (the film is not defined at rest)."""
+        return self.DEFAULT_MODAL_RPM
+
     def describe(self) -> dict[str, Any]:
         """See :meth:`BearingModel.describe`."""
         return {

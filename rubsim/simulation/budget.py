@@ -74,8 +74,9 @@ def estimate(rig, opts: RunOptions, streamed: bool) -> RunEstimate:
     mem_record = plan.bytes_per_record(in_file=False)
     file_record = plan.bytes_per_record(in_file=True)
     file_bytes = int(records * file_record * COMPRESSION_RATIO) if streamed else 0
-    # one chunk of the integrator's per-step arrays and probes (x and v) in memory
-    chunk = CHUNK_STEPS * (12 * 8 + 2 * 8 * plan.probes.size)
+    # one chunk of the integrator's per-step arrays, the probed displacements and the
+    # recorded velocities (the drive rz only) in memory
+    chunk = CHUNK_STEPS * 8 * (12 + plan.probes.size + plan.velocity_probes.size)
     kept = 0 if streamed else 3 * records * mem_record  # parts, joined, dataset
     seconds = steps * (STEP_US_FIXED + STEP_US_PER_DOF * rig.dofs.size) * 1e-6
     return RunEstimate(steps, records, rig.dofs.size, mem_record, file_bytes,

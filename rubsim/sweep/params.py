@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rubsim.config import paths
 from rubsim.errors import InputError
 
 #: The run-option parameter (rpm); every other name is a rig-file path.
@@ -210,47 +211,17 @@ def sample_points(axes: Sequence[Axis], n: int, design: str, seed: int = 0) -> n
     return lo + unit * (hi - lo)
 
 
-# -- dotted paths into the raw rig table (the rules of rubsim.calibrate's paths; kept here so a
-# worker does not import rubsim.calibrate, 2.6 s of scipy.optimize, scipy.stats, matplotlib)
-def _step(node, token: str, path: str):
-    """(container, key) for ``token`` in ``node``: a list entry from 1, or a mapping key."""
-    if isinstance(node, list):
-        if not token.isdigit() or not 1 <= int(token) <= len(node):
-            raise InputError(f"--vary {path}: {token!r} is not an entry 1..{len(node)} of a list")
-        return node, int(token) - 1
-    if isinstance(node, dict):
-        if token not in node:
-            raise InputError(f"--vary {path}: no key {token!r} (keys: {', '.join(node)})")
-        return node, token
-    raise InputError(f"--vary {path}: cannot descend into {type(node).__name__} at {token!r}")
-
-
+# -- dotted paths into the raw rig table: the rules of rubsim.calibrate's paths, from the one
+# light module (a worker does not import rubsim.calibrate, 2.6 s of scipy.optimize, ...)
 def get_path(table: dict, path: str):
     """The value at a dotted path of a raw rig table (list entries from 1)."""
-    node = table
-    for token in path.split("."):
-        container, key = _step(node, token, path)
-        node = container[key]
-    return node
+    return paths.get_path(table, path, InputError, "--vary ")
 
 
 def set_path(table: dict, path: str, value) -> dict:
     """A deep copy of the table with ``value`` at ``path``; the last key may be new (a field
     left at its schema default)."""
-    import copy
-
-    out = copy.deepcopy(table)
-    tokens = path.split(".")
-    node = out
-    for token in tokens[:-1]:
-        container, key = _step(node, token, path)
-        node = container[key]
-    if isinstance(node, dict):
-        node[tokens[-1]] = value
-        return out
-    container, key = _step(node, tokens[-1], path)
-    container[key] = value
-    return out
+    return paths.set_path(table, path, value, InputError, "--vary ")
 
 
 @dataclass(frozen=True)

@@ -52,3 +52,28 @@ def test_memory_and_disk_refusals_name_the_option_that_helps(rig, monkeypatch, t
     monkeypatch.setattr(budget.shutil, "disk_usage", lambda path: Tiny)
     with pytest.raises(ValueError, match=r"results file will be about .* free at .*--record-every"):
         budget.check_fits(budget.estimate(rig, opts, streamed=True), tmp_path / "sub" / "r.nc")
+
+
+def test_chunk_memory_matches_the_integrators_arrays(rig):
+    """The memory estimate's chunk term (streamed: no records kept) covers the arrays one
+    chunk of the integrator really returns, within 30 %: the probed displacements and only
+    the drive's velocity (not a velocity per probe, which doubled it)."""
+    import dataclasses
+    import warnings
+
+    import numpy as np
+
+    from rubsim.simulation.records import RecordPlan
+    from rubsim.simulation.run import _initial, _integrator
+
+    opts = RunOptions(duration=budget.CHUNK_STEPS * 1e-4, speed_rpm=1000, dt=1e-4, rub=False)
+    estimated = budget.estimate(rig, opts, streamed=True).memory_bytes - budget.BASE_MEMORY
+    plan = RecordPlan.of(rig)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the torsional modes dt shifts
+        integ = _integrator(rig, opts)
+        res = integ.run(budget.CHUNK_STEPS, integ.initial_state(*_initial(rig, opts)),
+                        probes=plan.probes, velocity_probes=plan.velocity_probes)
+    actual = sum(v.nbytes for f in dataclasses.fields(res)
+                 if isinstance(v := getattr(res, f.name), np.ndarray))
+    assert actual <= estimated <= 1.3 * actual
