@@ -29,7 +29,6 @@ from pydantic import (
 
 from rubsim.config import limits as lim
 from rubsim.config.bearing_types import DEFAULT_BEARING_TYPE, bearing_union
-from rubsim.config.fields import contact_stiffness
 from rubsim.config.fields import (
     Angle,
     Bore,
@@ -41,8 +40,8 @@ from rubsim.config.fields import (
     Elements,
     FrequencyHz,
     Friction,
-    HertzExponent,
     Gravity,
+    HertzExponent,
     HousingDamping6,
     HousingInertia,
     HousingStiffness6,
@@ -64,6 +63,7 @@ from rubsim.config.fields import (
     UnbalanceValue,
     Velocity,
     _is_bare,
+    contact_stiffness,
 )
 
 

@@ -22,11 +22,11 @@ from rubsim.config import limits as lim
 from rubsim.config import schema as s
 from rubsim.config.loader import RigFileError, parse_rig, rig_from_data
 from rubsim.config.writer import rig_file_toml
+from rubsim.elements.shaft import cowper_shear_coefficient
 from rubsim.integrate.laws import LAWS
 from rubsim.simulation.continuation import rig_fingerprint
 from rubsim.simulation.options import RunOptions
 from rubsim.simulation.run import contact_spec, simulate
-from rubsim.elements.shaft import cowper_shear_coefficient
 
 K_HERTZ, N_HERTZ, INTERFERENCE = 4e8, 1.5, 20e-6
 E, G = 2.1e11, 8.1e10

@@ -120,7 +120,8 @@ def test_rotating_moment_pair_same_orbit_in_time_and_1x_response():
     seal and the disk; without the parts the orbit is zero (the force really comes from the
     component)."""
     rig = rig_from_data(shaft_rig(massless=False))
-    parts = (TurningForce(1, constant=_moment(0.08, 0.3)), TurningForce(3, constant=_moment(-0.08, 0.3)),
+    parts = (TurningForce(1, constant=_moment(0.08, 0.3)),
+             TurningForce(3, constant=_moment(-0.08, 0.3)),
              GroundDamper(rig.labels["disk"], 150.0))
     rig = rig.replace(parts=parts)
     speed = SPEED_RPM * RPM
