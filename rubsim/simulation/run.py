@@ -142,7 +142,8 @@ def rotating_forces(rig: Rig, opts: RunOptions) -> list[RotatingForce]:
     ``B`` an unbalance-like term, which also gets its tangential share ``-i B dOmega/dt``).
     ``A = F(0)`` and ``B`` from the top speed of the run; the split is checked at two more
     speeds. A force of another form is taken at the start speed in a constant-speed run and
-    refused in a speed profile.
+    refused in a speed profile. An unbalance on a node with a constrained x or y (a pin) is
+    given here too, on its free DOF (the rest goes into the support).
 
     Raises
     ------
@@ -152,8 +153,10 @@ def rotating_forces(rig: Rig, opts: RunOptions) -> list[RotatingForce]:
     speeds = (np.array([opts.start_speed]) if opts.speed_rpm is not None
               else np.asarray(opts.profile[1], float) * RPM)
     top = float(np.max(np.abs(speeds))) or 1.0
+    held = [u for u in rig.unbalances
+            if not (rig.dofs.is_free(u.node, "x") and rig.dofs.is_free(u.node, "y"))]
     out = []
-    for part in rig.components():
+    for part in (*rig.components(), *held):
         method = getattr(part, "rotating_force", None)
         if method is None:
             continue
@@ -223,8 +226,8 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
                      repr(contacts)), check_time_step)
     unbalances = [
         Unbalance(dofs.rotor(u.node, "x"), dofs.rotor(u.node, "y"), u.me, u.phase)
-        for u in rig.unbalances
-    ]
+        for u in rig.unbalances if dofs.is_free(u.node, "x") and dofs.is_free(u.node, "y")
+    ]  # on a pinned node the unbalance's force goes into the support (rotating_forces)
     bound = 1.0  # a metre or a radian: far beyond any physical rotor vibration
     phase("ordering and factorising the system")
     return NewmarkIntegrator(

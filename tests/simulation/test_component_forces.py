@@ -218,3 +218,38 @@ def test_record_plan_probes_only_free_dofs():
     assert all(v >= 0 for v in cols["disk"])
     assert [plan.probes[v] for v in cols["disk"]] == [dofs.rotor("disk", d)
                                                       for d in ("x", "y", "rz")]
+
+
+def test_torsion_only_station_records_its_torsion():
+    """A motor as a torsion-only inertia (label ``drive``) on a coupling: its station
+    probes rz alone; a short run records its torsion (the rz DOF's own value) and zero
+    x, y; an unbalance on a pinned node does not stop the run."""
+    data = {
+        "rig": {"name": "two_inertia"},
+        "materials": [{"name": "steel", "E": E, "G": G, "rho": RHO}],
+        "shaft": [
+            {"type": "coupling", "length": "50 mm", "torsional_stiffness": 3.2e4,
+             "lateral_stiffness": "1 MN/m", "bending_stiffness": "1 kN*m/rad"},
+            {"length": "0.3 m", "outer_diameter": "40 mm", "material": "steel",
+             "massless": True},
+        ],
+        "labels": {"drive": 1, "disk": 2},
+        "disks": [
+            {"node": "drive", "kind": "torsion", "Ip": 0.06},
+            {"node": "disk", "mass": 5.0, "Id": 0.01, "Ip": 0.02},
+        ],
+        "bearings": [{"node": 2, "type": "pinned"}, {"node": 3, "type": "pinned"}],
+    }
+    rig = rig_from_data(data)
+    plan = RecordPlan.of(rig)
+    cols = dict(zip(plan.stations, plan.station_columns.tolist()))
+    assert cols["drive"][:2] == [-1, -1] and cols["drive"][2] >= 0
+    # an unbalance on the pinned disk node: its force goes into the pins (no crash)
+    rig = rig.replace(unbalances=(Unbalance(rig.labels["disk"], 1e-4),))
+    res = simulate(rig, RunOptions(duration=0.05, profile=((0.0, 0.05), (600.0, 900.0)),
+                                   rub=False, dt=1e-4, motor="pi", initial="rest"))
+    drive = res.dataset["rotor_displacement"].sel(station="drive").values
+    assert not drive.any()
+    torsion = res.dataset["torsion"].sel(station="drive").values
+    final = res.dataset["final_x"].values[rig.dofs.rotor("drive", "rz")]
+    assert np.all(np.isfinite(torsion)) and torsion[-1] == np.float32(final)
