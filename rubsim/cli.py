@@ -44,6 +44,7 @@ from rubsim.cli_common import (
 )
 from rubsim.config import limits as lim
 from rubsim.errors import InputError
+from rubsim.units import MN_M, UM
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
@@ -462,8 +463,8 @@ def simulate(
         options = RunOptions(
             duration=duration, speed_rpm=speed, profile=profile, dt=dt, rub=not no_rub,
             contact_scheme=contact, motor=motor, initial=initial, settle=settle,
-            clearance=None if clearance is None else clearance * 1e-6, friction=friction,
-            contact_stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+            clearance=None if clearance is None else clearance * UM, friction=friction,
+            contact_stiffness=None if contact_stiffness is None else contact_stiffness * MN_M,
             record_every=1 if every is None else every, record=parse_groups(record),
             allow_speed_change=allow_speed_change, static_state=static_state, strict=strict,
         )
@@ -501,7 +502,7 @@ def simulate(
     attrs = result.attrs
     summary["static_state"] = attrs.get("static_state", "film_equilibrium")
     if "seal_static_interference_m" in attrs:  # positive: the seal touches at rest
-        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] * 1e6
+        summary["seal_static_interference_um"] = attrs["seal_static_interference_m"] / UM
     if summary_json:
         print_json(summary)
     else:

@@ -26,8 +26,9 @@ from typer.core import TyperGroup
 
 from rubsim.config import limits as lim
 from rubsim.errors import InputError
+from rubsim.jsonable import to_jsonable
+from rubsim.units import RPM  # one rpm in rad/s: rad_s = rpm * RPM
 
-RPM = 2.0 * math.pi / 60.0
 #: The click exceptions typer raises (recent typer versions vendor click as typer._click).
 _cx = sys.modules[typer.BadParameter.__module__]
 
@@ -238,7 +239,7 @@ def check_bearing_speeds(rig, speeds_rpm, option: str) -> None:
     oil-film (short-journal) bearing needs the journal to turn (speed > 0); a tabulated
     bearing is defined over its table's speeds unless it is told to hold the end values.
     """
-    speeds = np.atleast_1d(np.asarray(speeds_rpm, dtype=float)) * (2.0 * math.pi / 60.0)
+    speeds = np.atleast_1d(np.asarray(speeds_rpm, dtype=float)) * RPM
     for i, support in enumerate(rig.bearings, 1):
         problem = support.model.speed_problem(speeds, f"bearing {i} (node {support.node + 1})")
         if problem is not None:
@@ -254,21 +255,6 @@ def default_modal_speed(rig) -> float:
     oil-film bearings (which are not defined at rest).
     """
     return max([0.0, *(support.model.default_modal_rpm() for support in rig.bearings)])
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Turn numpy scalars and arrays into plain Python for ``json.dumps``."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
 
 
 def print_json(obj: Any) -> None:

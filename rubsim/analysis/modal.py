@@ -43,6 +43,7 @@ from rubsim.analysis.condensation import condense_massless, expand_states, massl
 from rubsim.assembly import SystemMatrices, assemble
 from rubsim.dofs import HOUSING_DOF, LATERAL_DOF, PEDESTAL_DOF, DofMap
 from rubsim.model.rig import Rig
+from rubsim.units import RPM
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -50,7 +51,6 @@ if TYPE_CHECKING:
 #: DOF groups whose kinetic-energy fraction decides the kind of a mode, in column order of
 #: ``energy_fractions``.
 GROUPS: tuple[str, ...] = ("lateral", "torsional", "foundation", "housing")
-RPM = 60.0 / (2.0 * np.pi)  # rad/s -> rpm
 _DEGENERATE = 1e-7  # relative eigenvalue distance below which two modes share one eigenspace
 
 
@@ -249,7 +249,17 @@ def energy_fractions(M: sp.sparray, dofs: DofMap, Q: np.ndarray) -> np.ndarray:
 def whirl_ratio(dofs: DofMap, Q: np.ndarray) -> np.ndarray:
     """``(F - B) / (F + B)`` per mode, F and B the summed forward and backward components.
 
-    +1 is pure forward whirl, -1 pure backward, 0 a straight-line (planar) orbit.
+    Parameters
+    ----------
+    dofs : DofMap
+        The DOF layout of the shapes.
+    Q : numpy.ndarray, complex, shape (n_dof, n_modes)
+        Displacement shapes, one column per mode.
+
+    Returns
+    -------
+    numpy.ndarray
+        +1 is pure forward whirl, -1 pure backward, 0 a straight-line (planar) orbit.
     """
     fwd, bwd = _circular(dofs, Q)
     f, b = np.abs(fwd).sum(axis=0), np.abs(bwd).sum(axis=0)
@@ -347,9 +357,31 @@ def solve_modes(
 ) -> ModeSet:
     """The ``n_modes`` lowest modes (omega_d >= 0) of assembled matrices.
 
-    Parameters are those of :func:`modal`; ``v0`` (length ``2 n_dof``) seeds ARPACK.
     Asks ARPACK for ``2 n_modes + 6`` eigenvalues and doubles that until enough modes with
     omega_d >= 0 are found.
+
+    Parameters
+    ----------
+    system : SystemMatrices
+        Assembled matrices at one speed.
+    n_modes : int
+        Modes wanted.
+    sigma : float
+        Shift of the shift-invert solve, rad/s (as :func:`modal`).
+    v0 : numpy.ndarray, optional
+        Starting vector of ARPACK, length ``2 n_dof``.
+    rigid_tol : float
+        Eigenvalues below this magnitude, rad/s, are rigid-body modes (as :func:`modal`).
+    include_overdamped : bool
+        Keep real (overdamped) eigenvalues (as :func:`modal`).
+    circular_ratio : float
+        Whirl ratio above which an orbit counts as circular (as :func:`modal`).
+    tol : float
+        ARPACK's relative tolerance.
+
+    Returns
+    -------
+    ModeSet
     """
     n, dofs = system.M.shape[0], system.dofs
     k = 2 * n_modes + 6
@@ -463,11 +495,38 @@ class ModalResult:
         return _frequency_props(self.eigenvalues)["log_decrement"]
 
     def select(self, kind: str) -> np.ndarray:
-        """Indices of the modes of one kind (e.g. ``"lateral"``)."""
+        """Indices of the modes of one kind.
+
+        Parameters
+        ----------
+        kind : str
+            E.g. ``"lateral"``, ``"torsional"``.
+
+        Returns
+        -------
+        numpy.ndarray of int
+        """
         return np.flatnonzero(np.asarray(self.kind) == kind)
 
+    @property
+    def plot(self):
+        """Figure shortcut: ``result.plot(mode_index, rig)`` draws a mode shape (rubsim.plots)."""
+        from rubsim.plots.accessors import ModalPlots
+
+        return ModalPlots(self)
+
     def to_dict(self, shapes: bool = False) -> dict:
-        """JSON-ready summary: speed in rpm, frequencies in Hz; shapes as [re, im] if asked."""
+        """JSON-ready summary: speed in rpm, frequencies in Hz.
+
+        Parameters
+        ----------
+        shapes : bool
+            Add the mode shapes, as [re, im] pairs.
+
+        Returns
+        -------
+        dict
+        """
         props = _frequency_props(self.eigenvalues)
         modes = []
         for j in range(self.n_modes):
@@ -486,7 +545,7 @@ class ModalResult:
                 phi = self.mode_shapes[j]
                 mode["shape"] = [phi.real.tolist(), phi.imag.tolist()]
             modes.append(mode)
-        return {"speed_rpm": float(self.speed * RPM), "modes": modes, "dofs": self.dofs.names()}
+        return {"speed_rpm": float(self.speed / RPM), "modes": modes, "dofs": self.dofs.names()}
 
     def to_dataset(self) -> xr.Dataset:
         """The modes as an :class:`xarray.Dataset` (dims ``mode``, ``dof``, ``group``)."""
@@ -507,7 +566,7 @@ class ModalResult:
         coords = {"mode": mode, "dof": self.dofs.names(), "group": list(GROUPS)}
         attrs = {
             "speed_rad_s": self.speed,
-            "speed_rpm": self.speed * RPM,
+            "speed_rpm": self.speed / RPM,
             "units": "frequency Hz; mode shapes normalised (largest entry 1)",
         }
         return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -36,6 +36,7 @@ from rubsim.model.statics import (  # noqa: F401 (the static bearing loads live 
     rotor_weight_vector,
     support_reactions,
 )
+from rubsim.units import RPM, UM
 
 
 @dataclass(frozen=True)
@@ -307,17 +308,17 @@ class SealInterference:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data in the CLI's units: rpm, µm, deg, N."""
-        um = lambda v: [float(c) * 1e6 for c in v]
+        um = lambda v: [float(c) / UM for c in v]
         return {
-            "speed_rpm": self.speed * 30.0 / np.pi,
+            "speed_rpm": self.speed / RPM,
             "static_state": self.static_state,
             "reference": self.reference,
             "rotor_um": um(self.rotor),
             "bearing_line_um": um(self.bearing_line),
             "seal_centre_um": um(self.seal_centre),
             "direction_deg": float(np.degrees(self.direction)),
-            "clearance_um": self.clearance * 1e6,
-            "interference_um": self.interference * 1e6,
+            "clearance_um": self.clearance / UM,
+            "interference_um": self.interference / UM,
             "in_contact": self.in_contact,
             "normal_force_N": self.normal_force,
         }

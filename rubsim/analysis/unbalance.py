@@ -1,10 +1,8 @@
 """Steady-state synchronous (1X) response to unbalance.
 
-Complex convention
-------------------
-A quantity at the spin speed Omega is ``x(t) = Re(X e^{i Omega t})``. An unbalance ``me`` at
-angle ``phi`` (from +x towards +y at t = 0) turning with the rotor exerts the force
-``me Omega^2 (cos(Omega t + phi), sin(Omega t + phi))``. Since
+Complex convention: a quantity at the spin speed Omega is ``x(t) = Re(X e^{i Omega t})``. An
+unbalance ``me`` at angle ``phi`` (from +x towards +y at t = 0) turning with the rotor exerts
+the force ``me Omega^2 (cos(Omega t + phi), sin(Omega t + phi))``. Since
 ``cos(Omega t + phi) = Re(e^{i phi} e^{i Omega t})`` and
 ``sin(Omega t + phi) = Re(-i e^{i phi} e^{i Omega t})``::
 
@@ -14,13 +12,12 @@ and ``M q'' + C q' + K q = Re(F e^{i Omega t})`` has the steady solution ``Re(X 
 with ``(K(Omega) - Omega^2 M + i Omega C(Omega)) X = F`` (Friswell et al. 2010, §3.7 and
 §6.2). One sparse LU (``splu``) is made per speed.
 
-Phase convention
-----------------
-``phase`` is the lag ``-arg(X)`` in degrees, in [0, 360): the angle the rotor turns from t = 0
-(the instant the unbalance of phase 0 points along +x, the keyphasor reference) until the
-probe signal reaches its positive peak, since ``x(t) = |X| cos(Omega t - lag)``. For a
-Jeffcott rotor the x lag rises from 0 through 90 deg at the critical speed towards 180 deg;
-the y probe, 90 deg further round in the spin direction, lags 90 deg more.
+Phase convention: ``phase`` is the lag ``-arg(X)`` in degrees, in [0, 360): the angle the
+rotor turns from t = 0 (the instant the unbalance of phase 0 points along +x, the keyphasor
+reference) until the probe signal reaches its positive peak, since
+``x(t) = |X| cos(Omega t - lag)``. For a Jeffcott rotor the x lag rises from 0 through 90 deg
+at the critical speed towards 180 deg; the y probe, 90 deg further round in the spin
+direction, lags 90 deg more.
 
 References
 ----------
@@ -38,11 +35,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from rubsim.analysis.modal import RPM
 from rubsim.analysis.static import StaticResult
 from rubsim.assembly import assemble, rotating_force_vector
 from rubsim.dofs import DofMap
 from rubsim.model.rig import Rig, Unbalance
+from rubsim.units import RPM, UM, peak_to_pk_pk, si_to_micro
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -107,7 +104,7 @@ class UnbalanceResponse:
     @property
     def speeds_rpm(self) -> np.ndarray:
         """Spin speeds, rpm."""
-        return self.speeds * RPM
+        return self.speeds / RPM
 
     def complex_amplitude(self, node: int | str, direction: str = "x") -> np.ndarray:
         """``X`` of a rotor DOF against speed, m (rad for rx, ry, rz).
@@ -138,11 +135,24 @@ class UnbalanceResponse:
         measure : {"0-pk", "pk-pk"}
             Zero-to-peak ``|X|`` or peak-to-peak ``2 |X|``.
         """
-        scale = {"0-pk": 1e6, "pk-pk": 2e6}[measure]
-        return scale * np.abs(self.complex_amplitude(node, direction))
+        peak = np.abs(self.complex_amplitude(node, direction)) / UM  # µm or µrad
+        return {"0-pk": peak, "pk-pk": peak_to_pk_pk(peak)}[measure]
 
     def phase(self, node: int | str, direction: str = "x") -> np.ndarray:
-        """Phase lag ``-arg(X)`` in [0, 360) deg (module docstring: the convention)."""
+        """Phase lag ``-arg(X)`` in [0, 360) deg (module docstring: the convention).
+
+        Parameters
+        ----------
+        node : int or str
+            0-based rotor node or station label.
+        direction : str
+            ``"x"`` (horizontal), ``"y"`` (vertical) or a rotation.
+
+        Returns
+        -------
+        numpy.ndarray
+            One phase lag per speed, deg.
+        """
         return np.mod(-np.degrees(np.angle(self.complex_amplitude(node, direction))), 360.0)
 
     def peak_speeds(self, node: int | str, prominence: float = 0.05) -> dict[str, list[float]]:
@@ -153,9 +163,10 @@ class UnbalanceResponse:
         Parameters
         ----------
         node : int or str
+            0-based rotor node or station label.
         prominence : float
-            Minimum peak prominence as a fraction of the largest amplitude. A maximum at either
-        end of the speed range is not a peak.
+            Minimum peak prominence as a fraction of the largest amplitude (a maximum at
+            either end of the speed range is not a peak).
 
         Returns
         -------
@@ -200,8 +211,10 @@ class UnbalanceResponse:
 
         Returns
         -------
-        q, v : numpy.ndarray, shape (n_dof,)
-            m (rad) and m/s (rad/s).
+        q : numpy.ndarray, shape (n_dof,)
+            Displacement, m (rad).
+        v : numpy.ndarray, shape (n_dof,)
+            Velocity, m/s (rad/s).
         """
         if self.dof_index.size != self.dofs.size:
             raise ValueError("harmonic_state needs a response stored at every DOF")
@@ -218,7 +231,14 @@ class UnbalanceResponse:
     def _scaled(self) -> tuple[list[str], list[str], np.ndarray]:
         names = [self.dofs.names()[g] for g in self.dof_index]
         units = [_unit(n) for n in names]
-        return names, units, 1e6 * np.abs(self.response)
+        return names, units, si_to_micro(np.abs(self.response))
+
+    @property
+    def plot(self):
+        """Figure shortcuts: ``response.plot(node)`` (Bode), ``response.plot.polar(node)``."""
+        from rubsim.plots.accessors import ResponsePlots
+
+        return ResponsePlots(self)
 
     def to_dict(self) -> dict:
         """JSON-ready data: speeds in rpm, amplitudes in µm (µrad) 0-pk, phase lag in deg."""

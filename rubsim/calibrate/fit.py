@@ -69,7 +69,8 @@ from rubsim.model.rig import Rig
 __all__ = ["ResponseCalibration", "RunPlan", "calibrate_response", "evaluate_targets",
            "read_rig_table"]
 
-RPM = 2.0 * math.pi / 60.0
+from rubsim.units import RPM, si_to_micro  # RPM: one rpm in rad/s (rad_s = rpm * RPM)
+
 #: Residual (in ln units, e^5 ~ 150x off) given to a target whose run diverged.
 DIVERGED_PENALTY = 5.0
 #: Fitted values below this fraction of the measured one count as this fraction in the
@@ -101,7 +102,19 @@ class RunPlan:
     motor: str = "balance"
 
     def options(self, speed_rpm: float, rub: bool):
-        """The :class:`rubsim.simulation.options.RunOptions` of one run."""
+        """The :class:`rubsim.simulation.options.RunOptions` of one run.
+
+        Parameters
+        ----------
+        speed_rpm : float
+            Constant speed, rpm.
+        rub : bool
+            With the contact (False: the baseline).
+
+        Returns
+        -------
+        RunOptions
+        """
         from rubsim.simulation.options import RunOptions
 
         try:
@@ -114,6 +127,16 @@ class RunPlan:
 
 def read_rig_table(source: str | Path) -> dict:
     """The raw table of a built-in rig (by name) or a rig file (by path), for calibration.
+
+    Parameters
+    ----------
+    source : str or Path
+        A built-in rig's name or a rig file.
+
+    Returns
+    -------
+    dict
+        The TOML table as read, before validation.
 
     Raises
     ------
@@ -294,7 +317,7 @@ def _display(t: ResponseTarget | Target, value: float) -> str:
     if t.kind == "rms":
         head = t.probe.split(".")[0]
         rotation = head == "torsion" or t.probe.split(".")[-1] in ("rx", "ry", "rz")
-        return f"{value * 1e6:.4g} {'µrad' if rotation else 'µm'}"
+        return f"{si_to_micro(value):.4g} {'µrad' if rotation else 'µm'}"
     if t.kind == "settling_time":
         return f"{value:.3g} s"
     return f"{value:.4g}"

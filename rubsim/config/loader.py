@@ -30,6 +30,7 @@ from rubsim.model.components import (
 )
 from rubsim.model.rig import BearingSupport, Contact, Damping, Rig, Unbalance
 from rubsim.model.statics import check_supported, support_reactions
+from rubsim.units import UM
 
 #: Largest rig file read, bytes: a rig file is a page of text; a multi-megabyte one is a
 #: mistake (or an attack) and TOML parsing of it would be slow.
@@ -256,18 +257,18 @@ def _contact(c: s.ContactSection, node: int, rig: Rig) -> Contact:
         what_is = (f"is an interference (a clearance <= 0 is a preload) deeper than the {what}"
                    if c.clearance < 0 else f"is larger than the {what}")
         hint = ""
-        if c._clearance_bare and abs(c.clearance) * 1e-6 < radius:
+        if c._clearance_bare and abs(c.clearance) * UM < radius:
             hint = f"; bare numbers are SI metres: write \"{lim.fmt(c.clearance)} um\"?"
         raise InputError(f"contact.clearance: {given} {what_is} ({lim.fmt(radius * 1e3)} mm)"
                          + hint)
     if c.clearance <= 0:
         what = (
-            f"interferes with the rotor by {abs(c.clearance) * 1e6:.4g} µm at rest "
+            f"interferes with the rotor by {abs(c.clearance) / UM:.4g} µm at rest "
             "(contact from t = 0)" if c.clearance < 0 else
             "touches the rotor at rest with no force (interference 0 µm)"
         )
         warnings.warn(
-            f"contact.clearance = {c.clearance * 1e6:.4g} µm is a preload: with the seal "
+            f"contact.clearance = {c.clearance / UM:.4g} µm is a preload: with the seal "
             f"centred on the rotor (reference 'static', offset 0) it {what}",
             PreloadWarning,
             stacklevel=4,

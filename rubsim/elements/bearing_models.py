@@ -36,6 +36,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from rubsim.units import RPM
+
 __all__ = [
     "BearingModel",
     "BearingTableRangeWarning",
@@ -278,15 +280,15 @@ class TabulatedBearing(BearingModel):
         """Outside the table's speeds (unless told to hold the end values)."""
         if self._extrapolate != "error":
             return None
-        rpm = np.atleast_1d(np.asarray(speeds, float)) * 60.0 / (2.0 * np.pi)
-        lo, hi = (v * 60.0 / (2.0 * np.pi) for v in self.speed_range)
+        rpm = np.atleast_1d(np.asarray(speeds, float)) / RPM
+        lo, hi = (v / RPM for v in self.speed_range)
         if rpm.min() < lo * (1 - 1e-9) or rpm.max() > hi * (1 + 1e-9):
             return f"the table of {where} covers {lo:g}..{hi:g} rpm only"
         return None
 
     def default_modal_rpm(self) -> float:
         """The table's lowest speed, rpm."""
-        return self.speed_range[0] * 60.0 / (2.0 * np.pi)
+        return self.speed_range[0] / RPM
 
     def _evaluate(self, speeds: np.ndarray) -> np.ndarray:
         lo, hi = self.speed_range

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rubsim.elements.bearing_models import BearingModel, _as_speeds
+from rubsim.units import RPM
 
 __all__ = [
     "ShortBearingValidityWarning",
@@ -438,7 +439,7 @@ class ShortJournalBearing(BearingModel):
 
     def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
         """An oil film needs the journal to turn: speeds <= 0 are refused."""
-        low = float(np.min(speeds)) * 60.0 / (2.0 * math.pi)
+        low = float(np.min(speeds)) / RPM
         if low <= 0.0:
             return (f"{low:g} rpm: the oil-film {where} needs the journal to turn; give "
                     "speeds > 0 rpm")

@@ -17,6 +17,7 @@ import numpy as np
 from rubsim.dofs import PEDESTAL_DOF, DofKey, node_keys
 from rubsim.errors import InputError
 from rubsim.model.interface import ComponentMatrices
+from rubsim.units import RPM
 
 if TYPE_CHECKING:
     from rubsim.model.components import Pedestal
@@ -60,7 +61,7 @@ class BearingFilm:
             Kb, Cb = self.support.model.coefficients(speed)
         except ValueError as err:  # name the bearing and the speed in the one-line error
             name = self.support.name or f"bearing at node {self.support.node + 1}"
-            raise InputError(f"{name} at {speed * 30 / np.pi:.6g} rpm: {err}") from None
+            raise InputError(f"{name} at {speed / RPM:.6g} rpm: {err}") from None
         if self.pedestal_index is None:
             return ComponentMatrices(K=Kb, C=Cb)
         pair = np.array([[1.0, -1.0], [-1.0, 1.0]])

@@ -11,7 +11,6 @@ housing and torsional spectra).
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
@@ -20,12 +19,14 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from rubsim.atomic import atomic_dir, check_output_dir, write_text_atomic
-from rubsim.plots import records as rec
+from rubsim.jsonable import dumps, to_jsonable
 from rubsim.plots import spectra, time_domain, transient
 from rubsim.plots.figures import save_figure
 from rubsim.report import symptoms as sym
 from rubsim.report.markdown import md_text
+from rubsim.results import records as rec
 from rubsim.simulation.results import SimulationResult
+from rubsim.units import hz_to_rpm
 
 #: Values below this (in any reported unit: µm, %, µrad, rpm, ...) print as "≈0": they are
 #: round-off of an unexcited record, and 1e-15 in a table only distracts.
@@ -33,19 +34,6 @@ TINY = 1e-9
 
 NaturalFrequencies = Mapping[str, Sequence[float]]
 _FigureSpec = tuple[str, str, str, Callable[[], Figure]]  # section, file, caption, make
-
-
-def _clean(value):
-    """JSON-safe copy: NaN/inf → None, numpy scalars → Python, tuples → lists."""
-    if isinstance(value, Mapping):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, str):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _run_block(result: SimulationResult, settle: float | None) -> dict:
@@ -56,7 +44,7 @@ def _run_block(result: SimulationResult, settle: float | None) -> dict:
         "duration_s": float(t[-1] - t[0] + 1.0 / result.sample_rate),
         "settle_s": rec.resolve_settle(result, settle),
         "sample_rate_hz": result.sample_rate,
-        "mean_speed_rpm": 60.0 * rec.mean_speed_hz(result, settle),
+        "mean_speed_rpm": hz_to_rpm(rec.mean_speed_hz(result, settle)),
         "speed_varies": rec.speed_varies(result, settle),
         "stations": result.stations,
         "contact_station": result.dataset.attrs.get("contact_station") or None,
@@ -104,7 +92,7 @@ def report_json(
         }
         for s in table
     }
-    return _clean(
+    return to_jsonable(
         {
             "symptoms": entries,
             "n_present": sum(s.present for s in table),
@@ -295,7 +283,7 @@ def _cell(v) -> str:
     if isinstance(v, list | tuple):
         return md_text(", ".join(str(x) for x in v))
     if isinstance(v, dict):
-        return md_text(json.dumps(v, ensure_ascii=False))
+        return md_text(dumps(v))
     return "—" if v is None else md_text(v)
 
 
@@ -398,7 +386,7 @@ def write_report(
         lines += ["", "## Figures"] + _figure_section(figures)
         _write_text(
             out / "symptoms.json",
-            json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n",
+            dumps(data, indent=2) + "\n",
         )
         _write_text(out / "report.md", "\n".join(lines) + "\n")
     return Path(out_dir) / "report.md"

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 from rubsim.signal.windows import DetrendKind, WindowName, detrend_rows, enbw_hz, segments
@@ -57,11 +58,37 @@ class FullSpectrum:
     unit: str = ""
 
     def forward(self, f: float, tol: float | None = None) -> float:
-        """Forward (+f) line amplitude: largest bin within ``tol`` Hz (default 1/T) of f."""
+        """Forward (+f) line amplitude: largest bin within ``tol`` Hz of f.
+
+        Parameters
+        ----------
+        f : float
+            Line frequency, Hz (its sign is ignored).
+        tol : float, optional
+            Search half-width, Hz (default the resolution 1/T).
+
+        Returns
+        -------
+        float
+            Radius of the forward circular component, units of the spectrum.
+        """
         return self._line(abs(f), tol)
 
     def backward(self, f: float, tol: float | None = None) -> float:
-        """Backward (−f) line amplitude: largest bin within ``tol`` Hz (default 1/T) of −f."""
+        """Backward (−f) line amplitude: largest bin within ``tol`` Hz of −f.
+
+        Parameters
+        ----------
+        f : float
+            Line frequency, Hz (its sign is ignored).
+        tol : float, optional
+            Search half-width, Hz (default the resolution 1/T).
+
+        Returns
+        -------
+        float
+            Radius of the backward circular component, units of the spectrum.
+        """
         return self._line(-abs(f), tol)
 
     def _line(self, f: float, tol: float | None) -> float:
@@ -119,7 +146,7 @@ def full_spectrum(
     if nfft < length:
         raise ValueError(f"nfft={nfft} is shorter than the segment ({length} samples)")
     w = make_window(window, length)
-    Z = np.fft.fft(segs * w, n=nfft, axis=-1)
+    Z = scipy.fft.fft(segs * w, n=nfft, axis=-1)
     amplitude = np.sqrt(np.mean(np.abs(Z) ** 2, axis=0)) / np.sum(w)
     return FullSpectrum(
         frequency_hz=np.fft.fftshift(np.fft.fftfreq(nfft, d=1.0 / fs)),

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 from rubsim.signal.windows import DetrendKind, WindowName, detrend_rows, enbw_hz, segments
@@ -60,7 +61,15 @@ class Spectrum:
 
 @dataclass(frozen=True)
 class Peak:
-    """A spectral line: frequency (Hz) and peak amplitude (units of the spectrum)."""
+    """A spectral line.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency of the line, Hz.
+    amplitude : float
+        Peak amplitude, units of the spectrum.
+    """
 
     frequency_hz: float
     amplitude: float
@@ -85,14 +94,14 @@ def _windowed_rfft(
     segs = detrend_rows(segments(x, average, overlap), detrend)
     length = segs.shape[1]
     if nfft is None and fast:
-        from scipy.fft import next_fast_len
-
-        nfft = next_fast_len(length, real=True)
+        nfft = scipy.fft.next_fast_len(length, real=True)
     nfft = length if nfft is None else int(nfft)
     if nfft < length:
         raise ValueError(f"nfft={nfft} is shorter than the segment ({length} samples)")
     w = make_window(window, length)
-    return np.fft.rfft(segs * w, n=nfft, axis=-1), w, nfft
+    # scipy's FFT keeps its plans: 2x faster than numpy's for record lengths with large
+    # prime factors (a whole number of revolutions rarely has small ones)
+    return scipy.fft.rfft(segs * w, n=nfft, axis=-1), w, nfft
 
 
 def _one_sided_factor(nfft: int) -> NDArray[np.float64]:

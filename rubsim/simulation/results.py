@@ -35,6 +35,7 @@ import numpy as np
 from rubsim.atomic import atomic_path
 from rubsim.errors import InputError, ResultsFileError
 from rubsim.simulation.netcdf import FileRecords, RunRecords
+from rubsim.units import RPM, UM, URAD
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -255,6 +256,13 @@ class SimulationResult:
         t = self.time
         return 1.0 / (t[1] - t[0])
 
+    @property
+    def plot(self):
+        """Figure shortcuts, e.g. ``run.plot.orbit("seal")`` (:mod:`rubsim.plots.accessors`)."""
+        from rubsim.plots.accessors import RunPlots
+
+        return RunPlots(self)
+
     def after(self, settle: float) -> xr.Dataset:
         """The records from ``settle`` seconds on (statistics skip the start-up transient)."""
         t0 = float(self.time[0]) + settle
@@ -317,24 +325,24 @@ class SimulationResult:
         if self._has("rotor_displacement"):
             out["orbit_pp_um"] = {
                 st: {ax: _ptp(self._channel("rotor_displacement", station=st, axis=ax), i0)
-                     * 1e6 for ax in ("x", "y")}
+                     / UM for ax in ("x", "y")}
                 for st in self.all_stations
             }
         if self._has("housing"):
             out["housing_rms_um"] = {
-                ax: _std(self._channel("housing", housing_dof=ax), i0) * 1e6 for ax in ("x", "y")
+                ax: _std(self._channel("housing", housing_dof=ax), i0) / UM for ax in ("x", "y")
             }
         contact_station = self.attrs.get("contact_station")
         if contact_station and self._has("torsion"):
             out["torsional_rms_urad"] = _std(self._channel("torsion", station=contact_station),
-                                             i0) * 1e6
+                                             i0) / URAD
         if self._has("drive_speed"):
             speed = self._channel("drive_speed")
             total, n = 0.0, 0
             for b in _blocks(speed, i0):
                 total, n = total + float(np.sum(b, dtype=np.float64)), n + b.size
-            out["speed_mean_rpm"] = total / n * 60 / (2 * np.pi)
-            out["speed_ripple_rpm"] = _ptp(speed, i0) * 60 / (2 * np.pi)
+            out["speed_mean_rpm"] = total / n / RPM
+            out["speed_ripple_rpm"] = _ptp(speed, i0) / RPM
         dt = float(t[1] - t[0])
         out["duration_s"] = float(self.time[-1] - self.time[0] + dt)
         return out

@@ -55,6 +55,7 @@ from rubsim.simulation.records import (
 )
 from rubsim.simulation.results import SimulationResult
 from rubsim.simulation.writer import FileSink, MemorySink
+from rubsim.units import UM
 
 #: Runs are done in chunks of this many steps: a progress bar moves, a streamed file grows.
 _CHUNK_STEPS = CHUNK_STEPS
@@ -113,7 +114,7 @@ def _seal_at_start(rig: Rig, opts: RunOptions):
     if opts.rub and seal.in_contact:
         warnings.warn(
             f"the seal interferes with the rotor's static position by "
-            f"{seal.interference * 1e6:.4g} µm at {opts.start_speed / RPM:.6g} rpm "
+            f"{seal.interference / UM:.4g} µm at {opts.start_speed / RPM:.6g} rpm "
             f"({seal.static_state}, seal centre from {seal.reference}): contact from t = 0 "
             f"with {seal.normal_force:.4g} N",
             stacklevel=3,

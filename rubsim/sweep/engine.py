@@ -34,6 +34,7 @@ import numpy as np
 from rubsim.errors import InputError
 from rubsim.sweep import params as P
 from rubsim.sweep import store
+from rubsim.units import rpm_to_hz
 
 #: Poincaré samples kept per point by default (the last revolutions of the window).
 DEFAULT_REVOLUTIONS = 64
@@ -133,7 +134,7 @@ def plan_sweep(rig, vary, *, duration: float, settle: float | None = None,
     P.check_points(table, axes, points, run, where=f"{name} (sweep)")
     top = max(float(np.max(points[:, j])) for j, a in enumerate(axes) if a.is_speed) if any(
         a.is_speed for a in axes) else float(speed_rpm)
-    fmax = min(SPECTRUM_ORDERS * top / 60.0, 0.5 / dt)
+    fmax = min(SPECTRUM_ORDERS * rpm_to_hz(top), 0.5 / dt)
     return SweepPlan(table, name, axes, points, run, design, int(seed), revolutions, fmax)
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from rubsim.sweep.regimes import CONTACT_REGIMES
+from rubsim.units import UM, rpm_to_hz
 
 #: One colour per contact regime (the legend lists only those present).
 REGIME_COLOURS = {
@@ -44,7 +45,7 @@ def _scale(ds, name: str) -> tuple[float, str]:
     """Display factor and label of a parameter: rpm, µm for lengths, else SI."""
     unit = ds[name].attrs.get("units", "")
     if unit == "m":
-        return 1e6, f"{name}, µm"
+        return 1.0 / UM, f"{name}, µm"
     return 1.0, f"{name}, {unit}" if unit else name
 
 
@@ -166,7 +167,7 @@ def waterfall(ds, decades: float = 3.0, ax=None):
     ax.figure.colorbar(mesh, ax=ax, label="amplitude, µm")
     for order in (0.5, 1, 2, 3):
         for sign in (1, -1):
-            ax.plot(sign * order * speed / 60.0, speed, color="w", lw=0.6, ls=":",
+            ax.plot(sign * order * rpm_to_hz(speed), speed, color="w", lw=0.6, ls=":",
                     alpha=0.8)
     ax.set_xlim(freq[0], freq[-1])
     ax.set_xlabel("frequency, Hz (< 0 backward whirl)")

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rubsim.sweep import regimes
+from rubsim.units import UM
 
 #: Shaft orders whose amplitude each point keeps.
 ORDERS = (0.5, 1.0, 2.0, 3.0)
@@ -122,7 +123,7 @@ def measure(result, settle: float, n_revolutions: int, stations: list[str],
                                shaft_angle=ds["shaft_angle"].values)
     x, y = _seal_orbit(result)
     speed_hz = float(np.mean(ds["drive_speed"].values)) / (2 * np.pi)
-    um = 1e6
+    um = 1.0 / UM  # m -> µm
     out: dict[str, object] = {
         "contact_fraction": stats.contact_fraction,
         "contact_events": stats.n_events,

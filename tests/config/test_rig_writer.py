@@ -8,7 +8,6 @@ the validated rig file, every part of the built rig and its assembled matrices f
 from __future__ import annotations
 
 import dataclasses
-import math
 import tomllib
 import warnings
 
@@ -21,8 +20,7 @@ from rubsim.calibrate.fit import read_rig_table
 from rubsim.calibrate.scale import scale_mass_stiffness
 from rubsim.config.loader import build_rig, builtin_rigs, load_rig, parse_rig
 from rubsim.config.writer import rig_file_toml, rig_table_toml, save_rig_file
-
-RPM = 2 * math.pi / 60
+from rubsim.units import RPM
 
 
 def _same(a, b) -> None:

@@ -68,6 +68,7 @@ def test_law_derivatives_match_finite_differences(name, pd):
     assert n_of(p, 0.0) > 0 and dn_dp > 0  # pushes, and harder the deeper
 
 
+@pytest.mark.nojit
 @pytest.mark.parametrize("name", sorted(LAWS))
 @pytest.mark.parametrize("kind", ["point", "annular", "arc"])
 def test_contact_jacobian_with_every_law(name, kind):
@@ -138,6 +139,7 @@ def test_hertz_static_indentation():
         assert res.probe_x[-1, 0] == pytest.approx((force / k) ** (1 / n), rel=1e-9)
 
 
+@pytest.mark.nojit
 def test_hertz_impact_conserves_energy_and_matches_johnson():
     """Undamped impact: rebound speed, deepest indentation and contact duration."""
     mass, k, speed = 2.0, 1e9, 0.1

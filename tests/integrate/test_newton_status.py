@@ -38,6 +38,7 @@ def _integrator(**kw):
                              unbalances=[Unbalance(0, 1, 1e-4)], **kw)
 
 
+@pytest.mark.nojit
 def test_converged_run_has_status_ok():
     integ = _integrator()
     with warnings.catch_warnings():
@@ -49,6 +50,7 @@ def test_converged_run_has_status_ok():
     assert res.counters()["max_newton_iterations"] == res.max_newton_iterations > 1
 
 
+@pytest.mark.nojit
 def test_one_newton_iteration_on_a_hard_contact_warns_once_with_time_and_step():
     integ = _integrator(newton_max_iter=1)
     with pytest.warns(NewtonWarning) as caught:
@@ -63,6 +65,7 @@ def test_one_newton_iteration_on_a_hard_contact_warns_once_with_time_and_step():
     assert f"step {k}" in res.message
 
 
+@pytest.mark.nojit
 def test_strict_raises_at_the_first_failure():
     ref = _integrator(newton_max_iter=1)
     with pytest.warns(NewtonWarning):

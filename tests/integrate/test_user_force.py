@@ -40,6 +40,7 @@ def _run(mats, n=4000, **kw):
     return integ.run(n, state, probes=[0, 1])
 
 
+@pytest.mark.nojit
 def test_user_force_equals_the_same_linear_terms():
     ref = _run(_mats(K + KU, C + CU), unbalances=[Unbalance(0, 1, ME)])
     res = _run(_mats(K, C), user_force=UserForce(spring_damper_unbalance, (0, 1)))
@@ -48,6 +49,7 @@ def test_user_force_equals_the_same_linear_terms():
     assert res.newton_failures == 0 and res.max_newton_iterations <= 2
 
 
+@pytest.mark.nojit
 def test_user_force_with_a_contact():
     """A contact and a user force on shared DOF: both act (the rub limits the orbit)."""
     con = ContactSpec("annular", (0, 1, None), clearance=2e-6, stiffness=2e7)

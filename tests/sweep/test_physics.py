@@ -16,8 +16,7 @@ import pytest
 from rubsim.analysis.unbalance import unbalance_response
 from rubsim.config.loader import load_rig
 from rubsim.sweep import sweep
-
-RPM = np.pi / 30
+from rubsim.units import RPM
 
 
 @pytest.fixture(scope="module")
