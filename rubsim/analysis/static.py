@@ -330,6 +330,18 @@ def static_contact_force(contact: Contact, penetration: float) -> float:
     The penalty law is ``k p``; any other law of :data:`rubsim.integrate.laws.LAWS` (Hertz:
     ``k p^n``) is evaluated by its own (uncompiled) function, so the static force and the
     time integration use one definition.
+
+    Parameters
+    ----------
+    contact : Contact
+        The rig's contact (its law, stiffness, damping and law parameters).
+    penetration : float
+        Static penetration p > 0, m.
+
+    Returns
+    -------
+    float
+        Normal force, N (>= 0).
     """
     if contact.law == "penalty":
         return contact.stiffness * penetration

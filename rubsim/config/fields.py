@@ -140,6 +140,20 @@ def contact_stiffness(raw: float | str, law: str, exponent: float | None) -> flo
     The Hertz stiffness is a bare number (N/m^n) or ``"<number> N/m^<n>"`` with ``n`` the
     law's exponent (``"3e10 N/m^1.5"``): a unit stating another exponent is refused.
 
+    Parameters
+    ----------
+    raw : float or str
+        The value as written.
+    law : str
+        ``"penalty"`` or ``"hertz"``.
+    exponent : float or None
+        The Hertz exponent n (None: 1.5).
+
+    Returns
+    -------
+    float
+        N/m, or N/m^n.
+
     Raises
     ------
     ValueError

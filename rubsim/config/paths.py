@@ -39,6 +39,11 @@ def get_path(data: Any, path: str, error: type[Exception] = KeyError, prefix: st
         Raised, with one line naming the path, when the path does not exist.
     prefix : str
         Put before the path in the message (``"--vary "``).
+
+    Returns
+    -------
+    Any
+        The value there.
     """
     node: Any = data
     for token in path.split("."):
@@ -57,8 +62,24 @@ def set_path(data: dict, path: str, value: Any, error: type[Exception] = KeyErro
              prefix: str = "") -> dict:
     """A deep copy of a raw rig table with ``value`` at ``path``.
 
-    The containers must exist; the last key may be new (a field left at its schema
-    default). ``error`` and ``prefix`` as in :func:`get_path`.
+    Parameters
+    ----------
+    data : dict
+        The raw TOML table.
+    path : str
+        Dotted path, list entries counted from 1; the containers must exist, the last key
+        may be new (a field left at its schema default).
+    value : Any
+        The new value (a number is read as SI, a text may carry its unit).
+    error : exception type
+        Raised, with one line naming the path, when a container does not exist.
+    prefix : str
+        Put before the path in the message.
+
+    Returns
+    -------
+    dict
+        The changed copy.
     """
     out = copy.deepcopy(data)
     tokens = path.split(".")

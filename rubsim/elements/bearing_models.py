@@ -133,16 +133,33 @@ class BearingModel(ABC):
         return float(K[:, 0, 0].min()), float(K[:, 1, 1].min())
 
     def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
-        """Why the model is not defined at some of ``speeds`` (rad/s), or None.
+        """Why the model is not defined at some of ``speeds``, or None.
 
-        The default: defined at every speed. ``where`` names the bearing in the message
-        (``"bearing 1 (node 3)"``); the command line prefixes the option.
+        The default: defined at every speed.
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message (``"bearing 1 (node 3)"``); the command line
+            prefixes the option.
+
+        Returns
+        -------
+        str or None
+            The reason, or None when the model is defined at every speed given.
         """
         return None
 
     def default_modal_rpm(self) -> float:
-        """The lowest speed a modal analysis without a given speed may take, rpm (0: the
-        model is defined at rest)."""
+        """The lowest speed a modal analysis without a given speed may take, rpm.
+
+        Returns
+        -------
+        float
+            0 when the model is defined at rest.
+        """
         return 0.0
 
     @abstractmethod
@@ -277,7 +294,20 @@ class TabulatedBearing(BearingModel):
         return float(self._speeds[0]), float(self._speeds[-1])
 
     def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
-        """Outside the table's speeds (unless told to hold the end values)."""
+        """Outside the table's speeds (unless told to hold the end values).
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message.
+
+        Returns
+        -------
+        str or None
+            The table's speed range when a speed is outside it, else None.
+        """
         if self._extrapolate != "error":
             return None
         rpm = np.atleast_1d(np.asarray(speeds, float)) / RPM

@@ -438,7 +438,20 @@ class ShortJournalBearing(BearingModel):
     DEFAULT_MODAL_RPM = 1000.0
 
     def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
-        """An oil film needs the journal to turn: speeds <= 0 are refused."""
+        """An oil film needs the journal to turn: speeds <= 0 are refused.
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message.
+
+        Returns
+        -------
+        str or None
+            Why a speed <= 0 is refused, else None.
+        """
         low = float(np.min(speeds)) / RPM
         if low <= 0.0:
             return (f"{low:g} rpm: the oil-film {where} needs the journal to turn; give "

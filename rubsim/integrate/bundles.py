@@ -99,9 +99,11 @@ Forcing = namedtuple(
     ["f_static", "unb_x", "unb_y", "unb_me", "unb_phase", "rot_pos", "rot_const", "rot_w2",
      "prof_t", "prof_w", "bound"],
 )
-Forcing.__doc__ = """Constant force, unbalances, rotating forces, speed table and divergence
-bounds. ``rot_pos`` (permuted positions), ``rot_const`` and ``rot_w2`` (rows: real and
-imaginary part) are the :class:`~rubsim.integrate.specs.RotatingForce` entries."""
+Forcing.__doc__ = """Constant force, unbalances, rotating forces, speed table, bounds.
+
+``rot_pos`` (permuted positions), ``rot_const`` and ``rot_w2`` (rows: real and imaginary
+part) are the :class:`~rubsim.integrate.specs.RotatingForce` entries.
+"""
 
 Records = namedtuple(
     "Records",

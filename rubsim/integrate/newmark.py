@@ -563,6 +563,18 @@ def initial_acceleration(M, K, rhs: np.ndarray) -> np.ndarray:
     DOF carry neither damping nor force; with average acceleration ``a`` of a massless DOF
     enters no later step).
 
+    Parameters
+    ----------
+    M, K : sparse array
+        Mass and stiffness matrices (any common DOF order).
+    rhs : numpy.ndarray
+        ``f - C v0 - K x0``, N.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``a0``, m/s^2 (rad/s^2).
+
     Raises
     ------
     ValueError

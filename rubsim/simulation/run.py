@@ -146,6 +146,16 @@ def rotating_forces(rig: Rig, opts: RunOptions) -> list[RotatingForce]:
     refused in a speed profile. An unbalance on a node with a constrained x or y (a pin) is
     given here too, on its free DOF (the rest goes into the support).
 
+    Parameters
+    ----------
+    rig : Rig
+    opts : RunOptions
+        Its start speed or speed profile.
+
+    Returns
+    -------
+    list of RotatingForce
+
     Raises
     ------
     InputError
