@@ -36,6 +36,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from rubsim.units import RPM
+
 __all__ = [
     "BearingModel",
     "BearingTableRangeWarning",
@@ -129,6 +131,36 @@ class BearingModel(ABC):
         else:
             K, _ = self.coefficients_many([0.0])
         return float(K[:, 0, 0].min()), float(K[:, 1, 1].min())
+
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """Why the model is not defined at some of ``speeds``, or None.
+
+        The default: defined at every speed.
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message (``"bearing 1 (node 3)"``); the command line
+            prefixes the option.
+
+        Returns
+        -------
+        str or None
+            The reason, or None when the model is defined at every speed given.
+        """
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """The lowest speed a modal analysis without a given speed may take, rpm.
+
+        Returns
+        -------
+        float
+            0 when the model is defined at rest.
+        """
+        return 0.0
 
     @abstractmethod
     def describe(self) -> dict[str, Any]:
@@ -260,6 +292,33 @@ class TabulatedBearing(BearingModel):
     def speed_range(self) -> tuple[float, float]:
         """Lowest and highest table speed, rad/s."""
         return float(self._speeds[0]), float(self._speeds[-1])
+
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """Outside the table's speeds (unless told to hold the end values).
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message.
+
+        Returns
+        -------
+        str or None
+            The table's speed range when a speed is outside it, else None.
+        """
+        if self._extrapolate != "error":
+            return None
+        rpm = np.atleast_1d(np.asarray(speeds, float)) / RPM
+        lo, hi = (v / RPM for v in self.speed_range)
+        if rpm.min() < lo * (1 - 1e-9) or rpm.max() > hi * (1 + 1e-9):
+            return f"the table of {where} covers {lo:g}..{hi:g} rpm only"
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """The table's lowest speed, rpm."""
+        return self.speed_range[0] / RPM
 
     def _evaluate(self, speeds: np.ndarray) -> np.ndarray:
         lo, hi = self.speed_range

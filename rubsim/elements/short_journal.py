@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rubsim.elements.bearing_models import BearingModel, _as_speeds
+from rubsim.units import RPM
 
 __all__ = [
     "ShortBearingValidityWarning",
@@ -432,6 +433,34 @@ class ShortJournalBearing(BearingModel):
         Kb, Cb = self._book_many(self._check_speeds(speeds))
         R = self._rot
         return R @ Kb @ R.T, R @ Cb @ R.T
+
+    #: ``modal`` without a given speed on a rig with oil-film bearings, rpm.
+    DEFAULT_MODAL_RPM = 1000.0
+
+    def speed_problem(self, speeds: np.ndarray, where: str) -> str | None:
+        """An oil film needs the journal to turn: speeds <= 0 are refused.
+
+        Parameters
+        ----------
+        speeds : numpy.ndarray
+            Spin speeds, rad/s.
+        where : str
+            The bearing, for the message.
+
+        Returns
+        -------
+        str or None
+            Why a speed <= 0 is refused, else None.
+        """
+        low = float(np.min(speeds)) / RPM
+        if low <= 0.0:
+            return (f"{low:g} rpm: the oil-film {where} needs the journal to turn; give "
+                    "speeds > 0 rpm")
+        return None
+
+    def default_modal_rpm(self) -> float:
+        """:attr:`DEFAULT_MODAL_RPM` (the film is not defined at rest)."""
+        return self.DEFAULT_MODAL_RPM
 
     def describe(self) -> dict[str, Any]:
         """See :meth:`BearingModel.describe`."""

@@ -36,6 +36,7 @@ from rubsim.integrate.newmark import NewmarkIntegrator
 from rubsim.integrate.specs import (
     ContactSpec,
     MotorSpec,
+    RotatingForce,
     SpeedProfile,
     Unbalance,
     rotor_polar_inertia,
@@ -102,8 +103,8 @@ def contact_spec(rig: Rig, centre: tuple[float, float] = (0.0, 0.0)) -> ContactS
         offset=offset,
         regularisation_velocity=c.regularisation_velocity,
         centre=(float(centre[0]), float(centre[1])),
-        law=getattr(c, "law", "penalty"),  # (a rig model without a law field: penalty)
-        law_parameters=getattr(c, "law_parameters", ()),
+        law=c.law,
+        law_parameters=c.law_parameters,
     )
 
 
@@ -129,10 +130,73 @@ def _motor(rig: Rig, opts: RunOptions, M) -> MotorSpec:
     return MotorSpec(kind=opts.motor, dof=dof)
 
 
+#: A component's rotating force is split as ``A + B Omega^2`` when it matches this form to
+#: this fraction of its size at two more speeds.
+_ROTATING_FIT_RTOL = 1e-9
+
+
+def rotating_forces(rig: Rig, opts: RunOptions) -> list[RotatingForce]:
+    """The components' forces turning with the shaft (``rotating_force``) for the integrator.
+
+    A component gives the complex amplitude ``F(Omega)`` at a speed; the step loop needs it
+    at every speed of the run, as ``F = A + B Omega^2`` (``A`` fixed in the rotor, a bow;
+    ``B`` an unbalance-like term, which also gets its tangential share ``-i B dOmega/dt``).
+    ``A = F(0)`` and ``B`` from the top speed of the run; the split is checked at two more
+    speeds. A force of another form is taken at the start speed in a constant-speed run and
+    refused in a speed profile. An unbalance on a node with a constrained x or y (a pin) is
+    given here too, on its free DOF (the rest goes into the support).
+
+    Parameters
+    ----------
+    rig : Rig
+    opts : RunOptions
+        Its start speed or speed profile.
+
+    Returns
+    -------
+    list of RotatingForce
+
+    Raises
+    ------
+    InputError
+        A rotating force not of the form ``A + B Omega^2`` in a run with a speed profile.
+    """
+    speeds = (np.array([opts.start_speed]) if opts.speed_rpm is not None
+              else np.asarray(opts.profile[1], float) * RPM)
+    top = float(np.max(np.abs(speeds))) or 1.0
+    held = [u for u in rig.unbalances
+            if not (rig.dofs.is_free(u.node, "x") and rig.dofs.is_free(u.node, "y"))]
+    out = []
+    for part in (*rig.components(), *held):
+        method = getattr(part, "rotating_force", None)
+        if method is None:
+            continue
+        idx = rig.dofs.locate(part.dof_keys())
+        keep = idx >= 0
+        a = np.asarray(method(0.0), complex)[keep]
+        b = (np.asarray(method(top), complex)[keep] - a) / top**2
+        fits = True
+        for w in (0.5 * top, float(np.min(np.abs(speeds)))):
+            f = np.asarray(method(w), complex)[keep]
+            fits &= bool(np.all(np.abs(f - a - b * w**2)
+                                <= _ROTATING_FIT_RTOL * max(np.max(np.abs(f), initial=0.0),
+                                                            np.max(np.abs(a), initial=0.0))))
+        if not fits:
+            if opts.speed_rpm is None:
+                raise InputError(f"the rotating force of {type(part).__name__} is not of the "
+                                 "form A + B Omega^2: only a constant-speed run can take it")
+            a = np.asarray(method(opts.start_speed), complex)[keep]
+            b = np.zeros_like(a)
+        if np.any(a) or np.any(b):
+            out.append(RotatingForce(tuple(idx[keep]), constant=a, per_speed_squared=b))
+    return out
+
+
 def _initial(rig: Rig, opts: RunOptions) -> tuple[np.ndarray, np.ndarray]:
     speed = opts.start_speed
     static = static_deflection(rig, speed)
-    if opts.initial == "rest" or not rig.unbalances:
+    turning = any(hasattr(c, "rotating_force") for c in rig.components())
+    if opts.initial == "rest" or not (rig.unbalances or turning):
         return static.displacement.copy(), np.zeros(rig.dofs.size)
     response = unbalance_response(rig, np.array([speed]))
     q, v = response.harmonic_state(0.0, static=static)
@@ -173,8 +237,8 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
                      repr(contacts)), check_time_step)
     unbalances = [
         Unbalance(dofs.rotor(u.node, "x"), dofs.rotor(u.node, "y"), u.me, u.phase)
-        for u in rig.unbalances
-    ]
+        for u in rig.unbalances if dofs.is_free(u.node, "x") and dofs.is_free(u.node, "y")
+    ]  # on a pinned node the unbalance's force goes into the support (rotating_forces)
     bound = 1.0  # a metre or a radian: far beyond any physical rotor vibration
     phase("ordering and factorising the system")
     return NewmarkIntegrator(
@@ -183,6 +247,7 @@ def _integrator(rig: Rig, opts: RunOptions, t_offset: float = 0.0,
         speed=speed,
         f_static=static_load_vector(rig)[0],  # in rig.static_state, as _initial
         unbalances=unbalances,
+        rotating_forces=rotating_forces(rig, opts),
         contacts=contacts,
         motor=_motor(rig, opts, system.M),
         scheme=opts.contact_scheme,
