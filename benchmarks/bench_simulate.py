@@ -48,6 +48,7 @@ def timed(owner, name, label):
             marks[label][1] += time.process_time() - c
     setattr(owner, name, wrapper)
 import rubsim.cli as cli
+import rubsim.cli.simulate as cli_simulate
 marks["imports: command line (typer, numpy, limits)"] = [
     time.perf_counter() - t_start, time.process_time() - c_start]
 t, c = time.perf_counter(), time.process_time()
@@ -65,7 +66,7 @@ timed(run, "_initial", "initial state (static deflection, steady orbit)")
 timed(newmark.NewmarkIntegrator, "run", "step loop (numba kernel, records)")
 timed(results.SimulationResult, "save", "write the results file")
 timed(results.SimulationResult, "summary", "summary statistics")
-timed(cli, "_print_summary", "print the summary")
+timed(cli_simulate, "_print_summary", "print the summary")
 code = cli.app(sys.argv[1:], standalone_mode=False)
 marks["total in process"] = [time.perf_counter() - t_start, time.process_time() - c_start]
 print(json.dumps(marks))
