@@ -168,14 +168,22 @@ class RunOptions:
 
     def check_rig(self, rig) -> None:
         """The rules between these options and a rig: a clearance override (or a preload's
-        interference) must be smaller than the rotor radius at the contact, as in a rig file.
+        interference) must be smaller than the rotor radius at the contact, as in a rig file;
+        a stiffness override needs the linear penalty law.
 
         Raises
         ------
         rubsim.errors.InputError
-            ``clearance: ...``.
+            ``clearance: ...``; ``contact_stiffness: ...`` when the rig's contact law is not
+            the linear penalty (the override is a stiffness in N/m, a power law's is in N/m^n).
         """
         contact = getattr(rig, "contact", None)
+        law = getattr(contact, "law", "penalty")
+        if self.contact_stiffness is not None and law != "penalty":
+            raise InputError(
+                f"contact_stiffness: overrides a linear (penalty) stiffness in N/m, but the rig's "
+                f"contact law is {law!r} (stiffness in N/m^n): set contact.stiffness in the rig file"
+            )
         if None not in (self.clearance, contact) and abs(self.clearance) >= contact.rotor_radius:
             raise InputError(
                 f"clearance: {lim.fmt(self.clearance)} m is larger than the rotor radius at "

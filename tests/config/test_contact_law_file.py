@@ -129,3 +129,26 @@ def test_schema_laws_and_limits_follow_the_registry():
     field = s.ContactSection.model_fields["law"].annotation
     assert set(typing.get_args(field)) == set(LAWS)
     assert (lim.HERTZ_EXPONENT.lo, lim.HERTZ_EXPONENT.hi) == LAWS["hertz"].bounds["exponent"]
+
+
+def test_contact_stiffness_option_is_refused_on_a_hertz_rig(tmp_path):
+    """``--contact-stiffness`` (MN/m, a linear stiffness) cannot override a power law's
+    N/m^n: one line naming the option, exit 2; the same option on a penalty rig runs."""
+    import tomli_w
+    from typer.testing import CliRunner
+
+    from rubsim.cli import app
+
+    path = tmp_path / "hertz.toml"
+    path.write_bytes(tomli_w.dumps(hertz_rig()).encode())
+    res = CliRunner().invoke(app, ["simulate", str(path), "--speed", "300", "--duration", "0.01",
+                                   "--contact-stiffness", "30"])
+    lines = [ln for ln in res.output.splitlines() if ln.strip() and not ln.startswith("warning")]
+    assert res.exit_code == 2, res.output
+    assert len(lines) == 1 and lines[0].startswith("error: --contact-stiffness")
+    assert "hertz" in lines[0]
+    penalty = hertz_rig(law="penalty", exponent=None, stiffness="1e8 N/m")
+    path.write_bytes(tomli_w.dumps(penalty).encode())
+    res = CliRunner().invoke(app, ["simulate", str(path), "--speed", "300", "--duration", "0.01",
+                                   "--contact-stiffness", "30"])
+    assert res.exit_code == 0, res.output
