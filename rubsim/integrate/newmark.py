@@ -32,8 +32,6 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import _contact_kernel, _step_loop
 from .band_ops import linear_ops
@@ -77,7 +75,7 @@ from .specs import (
     UserForce,
 )
 from .speed_bins import Matrices, MatricesAt, SpeedBins
-from .state import NewmarkResult, NewmarkState
+from .state import NewmarkResult, NewmarkState, initial_acceleration
 
 __all__ = [
     "NewmarkIntegrator",
@@ -552,55 +550,6 @@ class NewmarkIntegrator:
         value = float(xp[pos])
         cause = likely_cause(self, int(counters[C_NEWTON_FAIL]), value)
         raise SimulationDiverged(t0 + step * self.dt, step, dof, name, value, cause)
-
-
-def initial_acceleration(M, K, rhs: np.ndarray) -> np.ndarray:
-    """``a0`` of eq. 26, ``M a0 = rhs``, also when some DOF have no mass.
-
-    DOF whose row and column of ``M`` are zero (a massless shaft's nodes) carry no inertia:
-    ``a0`` is solved on the massive DOF alone, and the massless DOF follow them
-    quasi-statically, ``a_s = -K_ss^-1 K_sm a_m`` (static condensation, exact when the massless
-    DOF carry neither damping nor force; with average acceleration ``a`` of a massless DOF
-    enters no later step).
-
-    Parameters
-    ----------
-    M, K : sparse array
-        Mass and stiffness matrices (any common DOF order).
-    rhs : numpy.ndarray
-        ``f - C v0 - K x0``, N.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``a0``, m/s^2 (rad/s^2).
-
-    Raises
-    ------
-    ValueError
-        If the mass matrix of the massive DOF is singular.
-    """
-    M = sp.csr_array(M)
-    weight = abs(M).sum(axis=0) + abs(M).sum(axis=1)
-    massive = np.flatnonzero(weight > 0)
-    a = np.zeros(M.shape[0])
-    try:
-        if massive.size == M.shape[0]:
-            return spla.splu(sp.csc_matrix(M)).solve(rhs)
-        if massive.size:
-            mm = sp.csc_matrix(M[massive][:, massive])
-            a[massive] = spla.splu(mm).solve(rhs[massive])
-    except RuntimeError as err:  # singular M
-        raise ValueError("M is singular: eq. 26 cannot give a0 (pass initial_state with a)"
-                         ) from err
-    free = np.flatnonzero(weight == 0)
-    K = sp.csr_array(K)
-    try:
-        kss = sp.csc_matrix(K[free][:, free])
-        a[free] = -spla.splu(kss).solve(K[free][:, massive] @ a[massive])
-    except RuntimeError:  # the massless DOF alone are not held: leave them at zero
-        a[free] = 0.0
-    return a
 
 
 def simulate_newmark(
