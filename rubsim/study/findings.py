@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rubsim.report import mode_excitation as mex
 from rubsim.report import symptoms as sym
 from rubsim.results import derived
 from rubsim.results import records as rec
@@ -309,7 +310,7 @@ def check_housing_modes(rub, table: SymptomTable, speed_rpm, settle, housing_x_h
                         scheme: str = "implicit") -> Finding:
     """The housing responds at its horizontal natural frequency: an inter-harmonic peak there
     (the same detector as the torsional modes) and housing RMS above the sensor floor."""
-    ex = sym.mode_excitation(derived.housing_spectrum(rub, "x", settle), housing_x_hz,
+    ex = mex.mode_excitation(derived.housing_spectrum(rub, "x", settle), housing_x_hz,
                              rec.mean_speed_hz(rub, settle))
     disp = table["housing_disp_rms_x_housing"]
     held = ex.excited and disp.present  # the housing RMS symptom of `rubsim report`

@@ -17,7 +17,8 @@ from synthetic import SETTLE, SPEED_RPM, make_result
 
 from rubsim.jsonable import dumps, to_jsonable
 from rubsim.plots import spectra, time_domain
-from rubsim.report.symptoms import MODE_BAND, symptom_table
+from rubsim.report.mode_excitation import MODE_BAND
+from rubsim.report.symptoms import symptom_table
 from rubsim.results import derived
 from rubsim.results import records as rec
 from rubsim.units import RPM, UM, hz_to_rpm, m_to_um, rad_s_to_rpm, rpm_to_hz, rpm_to_rad_s

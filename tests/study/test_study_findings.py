@@ -16,6 +16,7 @@ import pytest
 import xarray as xr
 from synthetic import SETTLE, make_result
 
+from rubsim.report import mode_excitation as mex
 from rubsim.report import symptoms as sym
 from rubsim.signal.spectrum import amplitude_spectrum
 from rubsim.simulation.results import SimulationResult
@@ -150,7 +151,7 @@ def test_pure_harmonic_comb_excites_no_mode():
     line-over-median check called this 134245×)."""
     spec = amplitude_spectrum(_comb(), FS, "hann")
     for f in MODES:
-        ex = sym.mode_excitation(spec, f, SPEED_HZ)
+        ex = mex.mode_excitation(spec, f, SPEED_HZ)
         assert not ex.excited, ex.describe()
 
 
@@ -159,10 +160,10 @@ def test_resonance_lifting_the_comb_is_found(f0):
     """The same comb through a mode damped 1 %: the harmonics near it rise, it is excited;
     the other modes stay unexcited."""
     spec = amplitude_spectrum(_comb(_resonance(f0)), FS, "hann")
-    assert sym.mode_excitation(spec, f0, SPEED_HZ).excited
+    assert mex.mode_excitation(spec, f0, SPEED_HZ).excited
     for f in MODES:
         if f != f0:
-            assert not sym.mode_excitation(spec, f, SPEED_HZ).excited
+            assert not mex.mode_excitation(spec, f, SPEED_HZ).excited
 
 
 def test_free_ringing_between_harmonics_is_found():
@@ -177,9 +178,9 @@ def test_free_ringing_between_harmonics_is_found():
         ring[on] += np.exp(-0.01 * 2 * np.pi * MODES[0] * (t[on] - t0)) * np.sin(
             2 * np.pi * MODES[0] * (t[on] - t0))
     spec = amplitude_spectrum(x + 1e-2 * ring, FS, "hann")
-    ex = sym.mode_excitation(spec, MODES[0], SPEED_HZ)
-    assert ex.inter_ratio >= sym.MODE_EXCITED_FACTOR and ex.excited, ex.describe()
-    assert not sym.mode_excitation(amplitude_spectrum(x, FS, "hann"), MODES[0],
+    ex = mex.mode_excitation(spec, MODES[0], SPEED_HZ)
+    assert ex.inter_ratio >= mex.MODE_EXCITED_FACTOR and ex.excited, ex.describe()
+    assert not mex.mode_excitation(amplitude_spectrum(x, FS, "hann"), MODES[0],
                                    SPEED_HZ).excited
 
 
