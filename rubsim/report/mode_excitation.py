@@ -59,7 +59,8 @@ class ModeExcitation:
     hump_order : float
         Order of the largest harmonic in the band (NaN if none).
     hump_ratio : float
-        That harmonic over the median harmonic amplitude in the same span.
+        That harmonic over the median harmonic amplitude in the same span (NaN when that
+        median is round-off, below ``HIGH_FREQUENCY_FLOOR_FRACTION`` of the largest line).
     excited : bool
         ``inter_ratio >= MODE_EXCITED_FACTOR`` or ``hump_ratio >= HARMONIC_HUMP_FACTOR``.
     """
@@ -79,11 +80,13 @@ class ModeExcitation:
             if math.isfinite(self.inter_ratio)
             else "no inter-harmonic bins"
         )
-        hump = (
-            f"harmonic {self.hump_order:g}X {self.hump_ratio:.3g}× the median harmonic"
-            if math.isfinite(self.hump_ratio)
-            else "no harmonic in the band"
-        )
+        if math.isfinite(self.hump_ratio):
+            hump = f"harmonic {self.hump_order:g}X {self.hump_ratio:.3g}× the median harmonic"
+        elif math.isfinite(self.hump_order):
+            hump = f"harmonic {self.hump_order:g}X over no comb above round-off (no hump)"
+        else:
+            hump = "no harmonic in the band"
+
         return (
             f"{self.frequency_hz:.1f} Hz: {inter} (≥ ×{MODE_EXCITED_FACTOR:g} excites), {hump} "
             f"(≥ ×{HARMONIC_HUMP_FACTOR:g} excites)"
@@ -145,8 +148,12 @@ def mode_excitation(spec: Spectrum, frequency_hz: float, speed_hz: float) -> Mod
     hump_order, hump_ratio = nan, nan
     if close and len(lines) >= 3:
         hump_order, top = max(close, key=lambda nv: nv[1])
+        # a hump is a resonance lifting a comb of forced harmonics: with the comb around it
+        # at round-off (below -80 dB of the largest line, as for the inter-harmonic floor)
+        # there is nothing lifted to compare with, and one clean line is no hump
         median = float(np.median([v for _, v in lines]))
-        hump_ratio = top / median if median > 0 else math.inf
+        comb = median > HIGH_FREQUENCY_FLOOR_FRACTION * float(a[1:].max())
+        hump_ratio = top / median if comb else nan
         peak = top if not math.isfinite(peak) else max(peak, top)
     excited = (math.isfinite(inter_ratio) and inter_ratio >= MODE_EXCITED_FACTOR) or (
         math.isfinite(hump_ratio) and hump_ratio >= HARMONIC_HUMP_FACTOR
