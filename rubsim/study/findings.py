@@ -33,7 +33,8 @@ STEADY_BAND = 0.1
 #: The quasi-steady level is the median per-revolution peak of the last second ...
 STEADY_LEVEL_TAIL_S = 1.0
 #: ... and a run has settled only if the peaks then stay in the band for at least 2 s (twice
-#: the stretch the level is taken from: a slow drift cannot pass for a steady state).
+#: the stretch the level is taken from) and their straight-line trend over that stretch
+#: changes by less than the band (a slow drift inside the band is no steady state).
 STEADY_MIN_S = 2.0
 #: The paper's "about 3 s" for the quasi-steady state, read as 1.5 to 6 s.
 STEADY_AFTER_S = (1.5, 6.0)
@@ -258,7 +259,18 @@ def settling(result: SimulationResult) -> Settling:
         return Settling(None, level, frac, int(t.size))
     last = np.flatnonzero(outside)
     ts = float(t[last[-1] + 1]) if last.size else float(t[0])
-    return Settling(ts if end - ts >= STEADY_MIN_S else None, level, frac, int(t.size))
+    if end - ts < STEADY_MIN_S or _drifts(t[t >= ts], peaks[t >= ts], STEADY_BAND * level):
+        return Settling(None, level, frac, int(t.size))
+    return Settling(ts, level, frac, int(t.size))
+
+
+def _drifts(t: np.ndarray, peaks: np.ndarray, band: float) -> bool:
+    """Whether the least-squares line through ``peaks(t)`` changes by more than ``band``
+    over the stretch (N)."""
+    if t.size < 3:
+        return False
+    slope = np.polyfit(t, peaks, 1)[0]
+    return abs(slope) * float(t[-1] - t[0]) > band
 
 
 def settling_time(result: SimulationResult) -> float | None:

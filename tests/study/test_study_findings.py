@@ -184,6 +184,17 @@ def test_free_ringing_between_harmonics_is_found():
                                    SPEED_HZ).excited
 
 
+
+def test_one_forced_harmonic_over_round_off_is_no_hump():
+    """1X plus one clean 5X line, every other harmonic at round-off: the 5X line is forced,
+    not a resonance lifting the comb (the hump's median has the -80 dB floor, like the
+    inter-harmonic one; without it the ratio read 1e14)."""
+    t = np.arange(int(24 * FS / SPEED_HZ)) / FS
+    x = np.cos(2 * np.pi * SPEED_HZ * t) + 0.01 * np.cos(2 * np.pi * 5 * SPEED_HZ * t)
+    f_mode = 5 * SPEED_HZ
+    ex = mex.mode_excitation(amplitude_spectrum(x, FS, "hann"), f_mode, SPEED_HZ)
+    assert not ex.excited, ex.describe()
+
 # -- settling --------------------------------------------------------------------------------
 def _contact_record(level, duration: float, speed_hz: float = 18.0, fs: float = 1000.0):
     """One broad contact mid-revolution (θ = π) whose peak follows ``level(t)``."""
@@ -207,6 +218,7 @@ def test_settling_time_of_a_decaying_transient():
     lambda t: 1.0 + 0.3 * t,  # still growing at the end (issue 8's 1090 rpm run)
     lambda t: 1.0 + 0.5 * np.sin(2 * np.pi * 0.3 * t),  # beating, never steady
     lambda t: np.where(t < 7.0, 1.0, 2.0),  # jumps 1 s before the end
+    lambda t: 1.0 + 0.02 * t,  # drifts 2 %/s: inside ±10 % of the last second for > 2 s
 ])
 def test_never_settles_gives_none(level):
     run = _contact_record(level, 8.0)
