@@ -418,10 +418,11 @@ def simulate(
     tally = RunTally(rig.dofs.size)
     n_left, first = options.n_steps, True
     phase(f"stepping ({options.n_steps:,} steps)")
+    # chunks are whole multiples of the recording stride (at least one stride), so every
+    # chunk starts on a recorded step
+    chunk = max(1, _CHUNK_STEPS // options.record_every) * options.record_every
     while n_left > 0:
-        n = min(n_left, _CHUNK_STEPS)
-        # keep chunks aligned with the recording stride
-        n = n - n % options.record_every if n < n_left else n
+        n = min(n_left, chunk)
         res = integrator.run(n, state, probes=plan.probes, velocity_probes=plan.velocity_probes,
                              record_every=options.record_every, warn=False)
         state = res.final_state

@@ -237,3 +237,16 @@ def test_join_refused_on_a_disk_too_full_keeps_the_segments(rig, tmp_path, monke
     assert not target.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part")]
     assert SimulationResult.load(folder).time[-1] == pytest.approx(0.45)
+
+
+def test_a_stride_longer_than_a_chunk_still_ends(rig, monkeypatch):
+    """``record_every`` above the chunk size: chunks become one stride long (they used to be
+    cut to 0 steps, and the run looped for ever); same records as a run in one chunk."""
+    opts = RunOptions(duration=0.04, speed_rpm=700, dt=1e-4, settle=0.0, record_every=15)
+    whole = simulate(rig, opts)
+    monkeypatch.setattr(run_module, "_CHUNK_STEPS", 10)
+    chunked = simulate(rig, opts)
+    assert chunked.time.size == whole.time.size == 27  # steps 0, 15, ..., 390 of 400
+    np.testing.assert_allclose(chunked.time, whole.time, rtol=1e-12)  # t0 + k dt per chunk
+    np.testing.assert_allclose(chunked.dataset["rotor_displacement"].values,
+                               whole.dataset["rotor_displacement"].values, rtol=1e-9, atol=1e-15)
