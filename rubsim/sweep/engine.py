@@ -200,7 +200,7 @@ def _client(client, scheduler: str | None, workers: int | None, preload: bool = 
     if scheduler is not None:
         try:
             return Client(scheduler, timeout="10s"), None
-        except (OSError, TimeoutError) as err:
+        except (OSError, TimeoutError, ValueError) as err:  # ValueError: a malformed address
             raise InputError(f"--scheduler {scheduler}: cannot connect ({err})") from None
     n = workers or _cores()
     single = {v: "1" for v in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS")}
@@ -275,6 +275,9 @@ def execute(plan: SweepPlan, out: str | Path, *, client=None, scheduler: str | N
     if records is not None:
         Path(records).mkdir(parents=True, exist_ok=True)
     starting = None
+    if client is None and scheduler is not None:
+        # connect before any warm-up or store: a wrong address costs nothing and leaves nothing
+        client, scheduler = _client(None, scheduler, workers)[0], None
     if client is None and scheduler is None and _has_pending(out, retry_failed):
         # the local workers start (and import, see rubsim.sweep.preload) while this process
         # warms the numba cache; they compile nothing before their first point

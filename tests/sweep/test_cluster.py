@@ -161,3 +161,14 @@ def test_scheduler_address_runs_on_that_cluster(tmp_path):
         assert len(cluster.workers) == 1  # the cluster is still there: the sweep did not own it
     finally:
         cluster.close()
+
+
+def test_a_bad_scheduler_address_is_one_error_line_and_leaves_no_store(tmp_path):
+    """A malformed --scheduler address: one line naming the option, exit 2, and no store
+    (the connection is tried before the warm-up and the store)."""
+    res = runner.invoke(app, ["sweep", "two_disk", "--vary", "speed=1000,2000", "--duration",
+                              "0.05", "--scheduler", "bogus", "--out", str(tmp_path / "s.zarr")])
+    assert res.exit_code == 2, res.output
+    errors = [ln for ln in res.output.splitlines() if ln.startswith("error")]
+    assert len(errors) == 1 and errors[0].startswith("error: --scheduler bogus")
+    assert not (tmp_path / "s.zarr").exists()
