@@ -57,9 +57,11 @@ from typing import Any, Literal
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 from pydantic import BaseModel
 from scipy.optimize import least_squares
 
+from rubsim.analysis.condensation import ReducedMatrices, condense_massless, massless_dofs
 from rubsim.assembly import assemble
 from rubsim.config import paths
 from rubsim.config.loader import RigFileError, build_rig, parse_rig
@@ -225,7 +227,7 @@ def _with_values(data: dict, parameters: Sequence[ParameterSpec], values: np.nda
 def _blocks(rig: Rig) -> dict[str, np.ndarray]:
     """Global DOF indices of the torsion, bending (with pedestals) and housing blocks."""
     dofs = rig.dofs
-    lateral = [dofs.rotor(i, d) for i in range(dofs.n_nodes) for d in _LATERAL_DOF]
+    lateral = [i for d in _LATERAL_DOF for i in dofs.rotor_dofs(d)]  # free DOF only
     lateral += [dofs.pedestal(k, d) for k in range(dofs.n_pedestals) for d in PEDESTAL_DOF]
     housing = [dofs.housing(d) for d in HOUSING_DOF] if dofs.has_housing else []
     return {
@@ -249,6 +251,22 @@ def _check_uncoupled(mats: Sequence[np.ndarray], blocks: dict[str, np.ndarray]) 
             )
 
 
+def _without_massless(
+    M: np.ndarray, C: np.ndarray, K: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``M, C, K`` of one block with its massless DOF (a massless shaft's) condensed out, as
+    the modal solver does (:mod:`rubsim.analysis.condensation`)."""
+    massless = massless_dofs(sp.csr_array(M))
+    if massless.size == 0:
+        return M, C, K
+    try:
+        reduced, _, _ = condense_massless(
+            ReducedMatrices(M=sp.csr_array(M), C=sp.csr_array(C), K=sp.csr_array(K)), massless)
+    except ValueError as err:
+        raise CalibrationError(str(err)) from None
+    return reduced.M.toarray(), reduced.C.toarray(), reduced.K.toarray()
+
+
 def _state_frequencies(
     M: np.ndarray, C: np.ndarray, K: np.ndarray, max_damping_ratio: float
 ) -> np.ndarray:
@@ -257,6 +275,7 @@ def _state_frequencies(
     Overdamped modes (real eigenvalues) and modes with damping ratio above
     ``max_damping_ratio`` are dropped; each complex pair is reported once.
     """
+    M, C, K = _without_massless(M, C, K)
     n = M.shape[0]
     if n == 0:
         return np.zeros(0)
@@ -312,8 +331,9 @@ def mode_frequencies(
         raise CalibrationError(f"unknown mode families {sorted(unknown)}; known: {KINDS}")
     out: dict[str, np.ndarray] = {}
     if "torsional" in kinds:
-        t = blocks["torsional"]
-        w2 = sla.eigh(K[np.ix_(t, t)], M[np.ix_(t, t)], eigvals_only=True)
+        t = np.ix_(blocks["torsional"], blocks["torsional"])
+        Mt, _, Kt = _without_massless(M[t], np.zeros_like(M[t]), K[t])  # undamped
+        w2 = sla.eigh(Kt, Mt, eigvals_only=True)
         f = np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * np.pi)
         out["torsional"] = np.sort(f[f > _RIGID_HZ])
     for kind in ("lateral", "housing"):

@@ -216,3 +216,19 @@ def test_point_mass_on_a_massless_shaft_needs_a_polar_inertia():
     k = _beam_stiffness(1.0, 0.02)
     lateral = res.frequency_hz[np.asarray(res.kind) == "lateral"]
     assert lateral[0] == pytest.approx(math.sqrt(k / 10.0) / (2 * math.pi), rel=1e-9)
+
+
+def test_calibration_frequencies_of_massless_shafts_equal_the_closed_forms():
+    """rubsim.calibrate's block-wise frequencies condense massless DOF as modal does: the
+    Jeffcott rotor's sqrt(k/m) and the two-inertia torsional frequency to 1e-9 (the dense
+    solve used to fail with 'B is not positive definite')."""
+    from rubsim.calibrate import mode_frequencies
+
+    k, m = _beam_stiffness(1.0, 0.02), 10.0
+    lateral = mode_frequencies(rig_from_data(jeffcott()), 0.0, kinds=("lateral",))["lateral"]
+    assert lateral[:2] == pytest.approx([math.sqrt(k / m) / (2 * math.pi)] * 2, rel=1e-9)
+    j1, j2, kt = 0.06, 0.02, 3.2e4
+    torsional = mode_frequencies(rig_from_data(two_inertia(j1, j2, kt)), 0.0,
+                                 kinds=("torsional",))["torsional"]
+    assert torsional[0] == pytest.approx(
+        math.sqrt(kt * (j1 + j2) / (j1 * j2)) / (2 * math.pi), rel=1e-9)
