@@ -159,3 +159,18 @@ def test_paths_and_errors():
         calibrate(
             data, [ParameterSpec("disks.1.Ip", 0.01, 0.1)], [Target("torsional", 999, 1e3)], 1.0
         )
+
+
+def test_bounds_the_schema_refuses_are_refused_before_any_trial():
+    """An upper bound of 50 m on a shaft diameter: one CalibrationError naming the path and
+    the bound before the first trial (it used to come out of a trial midway); bounds inside
+    the schema's range still fit."""
+    from rubsim.calibrate import read_rig_table
+
+    data = read_rig_table("two_disk")
+    with pytest.raises(CalibrationError, match=r"shaft\.1\.outer_diameter: the upper bound 50"):
+        calibrate(data, [ParameterSpec("shaft.1.outer_diameter", 0.01, 50.0)],
+                  [Target("torsional", 1, 5000.0)], 100.0)
+    fit = calibrate(data, [ParameterSpec("shaft.1.outer_diameter", 0.01, 0.1)],
+                    [Target("torsional", 1, 500.0)], 100.0)
+    assert 0.01 <= fit.values["shaft.1.outer_diameter"] <= 0.1

@@ -535,7 +535,21 @@ def _initial_values(data: dict, parameters: Sequence[ParameterSpec]) -> np.ndarr
         if not isinstance(value, int | float) or isinstance(value, bool):
             raise CalibrationError(f"{p.path}: {value!r} is not a number")
         out.append(min(max(float(value), p.lower), p.upper))
+        _check_bounds(data, p)
     return np.array(out)
+
+
+def _check_bounds(data: dict, p: ParameterSpec) -> None:
+    """Refuse bounds the rig-file schema would refuse, before the first trial (a fit
+    reaching such a value would otherwise stop midway with the plausibility error)."""
+    for name, bound in (("lower", p.lower), ("upper", p.upper)):
+        try:
+            parse_rig(set_path(data, p.path, bound), "calibration bound")
+        except RigFileError as err:
+            raise CalibrationError(
+                f"{p.path}: the {name} bound {bound:g} (SI) makes the rig file invalid: "
+                f"{str(err).splitlines()[0]}"
+            ) from None
 
 
 def calibrate(
